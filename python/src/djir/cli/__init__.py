@@ -1,0 +1,1 @@
+"""The ``djir`` command line (one module per group of subcommands)."""

@@ -1,0 +1,33 @@
+"""``djir decode``: candump logs, ID#HEX lines or hex packets to JSON lines."""
+
+from __future__ import annotations
+
+import sys
+from typing import TextIO
+
+import click
+
+from ..decode import decode_lines
+from ..protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
+
+
+@click.command("decode")
+@click.argument("source", type=click.File("r"), default="-")
+@click.option("--stats", is_flag=True, help='End with a {"stats": ...} line of counters.')
+@click.option(
+    "--max-len",
+    type=click.IntRange(MIN_PACKET_LEN, MAX_PACKET_LEN),
+    default=MAX_PACKET_LEN,
+    show_default=True,
+    help="Longest packet accepted by the reassembler.",
+)
+def decode_cmd(source: TextIO, stats: bool, max_len: int) -> None:
+    """Decode SOURCE (a file, or - for stdin) and print one JSON object per line.
+
+    Input lines may be candump log lines, bare ID#HEX frames, or hex bytes. The output
+    format is specified in vectors/README.md.
+    """
+    out = sys.stdout
+    for line in decode_lines(source, stats=stats, max_len=max_len):
+        out.write(line + "\n")
+        out.flush()

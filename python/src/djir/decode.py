@@ -1,0 +1,148 @@
+"""The decode driver behind ``djir decode``: log lines in, one JSON object per packet out.
+
+The input forms, the output format and the counters are specified in
+``vectors/README.md``; the C library's ``djir-decode`` prints the same bytes for the same
+input, and the cross-language tests hold both to it.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Iterable, Iterator
+from typing import Any
+
+from .protocol.message import decode
+from .protocol.packet import MAX_PACKET_LEN, Packet
+from .protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
+from .protocol.stream import Reassembler, StreamError
+
+__all__ = ["DecodeDriver", "decode_lines", "dumps", "STATS_KEYS"]
+
+STATS_KEYS = (
+    "packets",
+    "bad_crc16",
+    "bad_crc32",
+    "bad_length",
+    "skipped_bytes",
+    "truncated",
+    "foreign_frames",
+    "bad_lines",
+)
+
+_CANDUMP = re.compile(r"^\(\d+(?:\.\d+)?\)\s+\S+\s+(\S+)$")
+_FRAME = re.compile(r"^([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]*)$")
+_HEX = re.compile(r"^[0-9A-Fa-f\s]+$")
+_OUR_IDS = (GIMBAL_TX_ID, HOST_TX_ID)
+
+
+def dumps(obj: dict[str, Any]) -> str:
+    """Compact, ASCII, insertion-ordered: the exact text both drivers print."""
+    return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
+
+
+class DecodeDriver:
+    """Stateful: one reassembler per CAN ID (and one for bare hex), and the SEQ → command
+    table that pairs legacy replies with the commands they answer."""
+
+    def __init__(self, max_len: int = MAX_PACKET_LEN) -> None:
+        self.max_len = max_len
+        self._streams: dict[int | None, Reassembler] = {}
+        self._requests: dict[int, tuple[int, int]] = {}
+        self.foreign_frames = 0
+        self.bad_lines = 0
+        self._lineno = 0
+
+    def feed_line(self, line: str) -> list[dict[str, Any]]:
+        self._lineno += 1
+        text = line.strip()
+        if not text or text.startswith("#"):
+            return []
+        m = _CANDUMP.match(text)
+        frame = _FRAME.match(m.group(1) if m else text)
+        if frame:
+            data_hex = frame.group(2)
+            if len(data_hex) % 2 or len(data_hex) > 16:
+                return self._bad_line()
+            can_id = int(frame.group(1), 16)
+            if len(frame.group(1)) == 8 or can_id not in _OUR_IDS:
+                self.foreign_frames += 1
+                return [{"error": "foreign_id", "can_id": can_id}]
+            return self._feed(can_id, bytes.fromhex(data_hex))
+        if m is None and _HEX.match(text):
+            digits = "".join(text.split())
+            if len(digits) % 2 == 0:
+                return self._feed(None, bytes.fromhex(digits))
+        return self._bad_line()
+
+    def finish(self) -> list[dict[str, Any]]:
+        """End of input: flush every reassembler in order of first use."""
+        out: list[dict[str, Any]] = []
+        for can_id, reasm in self._streams.items():
+            out += self._render(can_id, reasm.flush())
+        return out
+
+    def stats(self) -> dict[str, int]:
+        totals = dict.fromkeys(STATS_KEYS, 0)
+        for reasm in self._streams.values():
+            for key, value in reasm.stats.as_dict().items():
+                totals[key] += value
+        totals["foreign_frames"] = self.foreign_frames
+        totals["bad_lines"] = self.bad_lines
+        return totals
+
+    def _bad_line(self) -> list[dict[str, Any]]:
+        self.bad_lines += 1
+        return [{"error": "bad_line", "line": self._lineno}]
+
+    def _feed(self, can_id: int | None, data: bytes) -> list[dict[str, Any]]:
+        reasm = self._streams.get(can_id)
+        if reasm is None:
+            reasm = self._streams[can_id] = Reassembler(self.max_len)
+        return self._render(can_id, reasm.feed(data))
+
+    def _render(self, can_id: int | None, events: Iterable[Packet | StreamError]) -> list[dict[str, Any]]:
+        out: list[dict[str, Any]] = []
+        for ev in events:
+            if isinstance(ev, StreamError):
+                obj: dict[str, Any] = {"error": ev.kind, "can_id": can_id}
+                if ev.kind in ("skipped", "truncated"):
+                    obj["bytes"] = ev.nbytes
+                out.append(obj)
+            else:
+                out.append(self.packet_object(can_id, ev))
+        return out
+
+    def packet_object(self, can_id: int | None, packet: Packet) -> dict[str, Any]:
+        request = self._requests.get(packet.seq) if packet.is_reply else None
+        d = decode(packet, request)
+        if not packet.is_reply and d.cmd_set is not None and d.cmd_id is not None:
+            self._requests[packet.seq] = (d.cmd_set, d.cmd_id)
+        obj: dict[str, Any] = {
+            "can_id": can_id,
+            "seq": packet.seq,
+            "cmd_type": packet.cmd_type,
+            "is_reply": packet.is_reply,
+            "enc": packet.enc,
+            "cmd_set": d.cmd_set,
+            "cmd_id": d.cmd_id,
+            "name": d.name,
+            "layout": d.layout.value if d.layout is not None else None,
+            "payload": d.payload.hex(),
+            "fields": d.message.to_fields() if d.message is not None else None,
+        }
+        if d.error is not None:
+            obj["error"] = d.error
+        return obj
+
+
+def decode_lines(lines: Iterable[str], *, stats: bool = False, max_len: int = MAX_PACKET_LEN) -> Iterator[str]:
+    """Run the driver over ``lines``; yield output lines (without newlines)."""
+    driver = DecodeDriver(max_len)
+    for line in lines:
+        for obj in driver.feed_line(line):
+            yield dumps(obj)
+    for obj in driver.finish():
+        yield dumps(obj)
+    if stats:
+        yield dumps({"stats": driver.stats()})

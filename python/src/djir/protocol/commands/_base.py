@@ -1,0 +1,281 @@
+"""What every command, reply and push codec shares: enums, validation, JSON fields.
+
+A message is a frozen dataclass in real units. Constructing one validates and quantises
+every field (raising :class:`~djir.errors.FieldRangeError`, a ``ValueError``, naming the
+field, the value and the allowed range), so an invalid message can never be encoded.
+``encode()`` gives the payload (commands: the bytes after CmdSet/CmdID; replies: the body
+after CmdSet/CmdID, i.e. starting with the return code); ``decode()`` is its inverse and
+raises :class:`~djir.errors.DecodeError` on bytes that do not form a valid message.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from collections.abc import Mapping
+from typing import Any, ClassVar, TypeVar
+
+from ...errors import DecodeError, FieldRangeError
+
+__all__ = [
+    "DjirEnum",
+    "ReturnCode",
+    "Message",
+    "Command",
+    "Reply",
+    "StatusReply",
+    "Push",
+]
+
+E = TypeVar("E", bound="DjirEnum")
+M = TypeVar("M", bound="Message")
+
+
+class DjirEnum(enum.IntEnum):
+    """An integer enum that survives values it does not know.
+
+    Gimbals may send codes newer than this library; decoding keeps them as pseudo-members
+    named ``unknown_0xNN`` instead of failing. Commands we *send* only accept known values.
+    """
+
+    @classmethod
+    def _missing_(cls, value: object) -> Any:
+        if isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= 0xFFFF:
+            member = int.__new__(cls, value)
+            member._name_ = f"unknown_0x{value:02x}"
+            member._value_ = value
+            return member
+        return None
+
+    @property
+    def is_known(self) -> bool:
+        return self._name_ in type(self).__members__
+
+    @classmethod
+    def coerce(cls: type[E], field: str, value: object, *, allow_unknown: bool = False) -> E:
+        """Accept a member, its name (``"absolute"``) or its integer value."""
+        member: E | None = None
+        if isinstance(value, cls):
+            member = value
+        elif isinstance(value, str):
+            member = cls.__members__.get(value)
+            if member is None and value.startswith("unknown_0x") and allow_unknown:
+                try:
+                    member = cls(int(value[10:], 16))
+                except ValueError:
+                    member = None
+        elif isinstance(value, int) and not isinstance(value, bool):
+            try:
+                member = cls(value)
+            except ValueError:
+                member = None
+        if member is None or (not allow_unknown and not member.is_known):
+            raise FieldRangeError(field, value, cls.allowed())
+        return member
+
+    @classmethod
+    def allowed(cls) -> str:
+        return ", ".join(f"{m.name.lower()} (0x{m.value:02x})" for m in cls)
+
+
+class ReturnCode(DjirEnum):
+    """Return codes of the document's section 2.3.2."""
+
+    SUCCESS = 0x00
+    PARSE_ERROR = 0x01
+    EXECUTION_FAILED = 0x02
+    UNDEFINED_ERROR = 0xFF
+
+    @property
+    def meaning(self) -> str:
+        return _RETURN_CODE_MEANING.get(self.value, f"unknown return code 0x{self.value:02x}")
+
+
+_RETURN_CODE_MEANING = {
+    0x00: "command executed",
+    0x01: "the gimbal could not parse the command",
+    0x02: "the gimbal could not execute the command",
+    0xFF: "undefined error",
+}
+
+
+# Lower-case names on the wire-facing side (JSON, CLI); Python code uses the upper-case
+# members. DjirEnum subclasses below keep both in step through _json_name.
+def _json_name(member: DjirEnum) -> str:
+    return member.name.lower() if member.is_known else member.name
+
+
+def _from_json_name(cls: type[E], field: str, value: object, allow_unknown: bool) -> E:
+    if isinstance(value, str) and not value.startswith("unknown_0x"):
+        try:
+            return cls.coerce(field, value.upper(), allow_unknown=allow_unknown)
+        except FieldRangeError:
+            raise FieldRangeError(field, value, cls.allowed()) from None
+    return cls.coerce(field, value, allow_unknown=allow_unknown)
+
+
+# --- field helpers, used by __post_init__ of every message ----------------------------
+
+
+def set_field(obj: object, name: str, value: object) -> None:
+    object.__setattr__(obj, name, value)
+
+
+def check_int(field: str, value: object, lo: int, hi: int, unit: str = "") -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise FieldRangeError(field, value, f"integer {lo}..{hi}{unit}")
+    if not lo <= value <= hi:
+        raise FieldRangeError(field, value, f"{lo}..{hi}{unit}")
+    return value
+
+
+def check_bool(field: str, value: object) -> bool:
+    if not isinstance(value, bool):
+        raise FieldRangeError(field, value, "true or false")
+    return value
+
+
+def to_tenths(field: str, value: object, lo: int, hi: int, unit: str) -> int:
+    """Real value (degrees, seconds, ...) to the wire's 0.1 units, range-checked.
+
+    ``lo``/``hi`` are in tenths. Values are rounded to the nearest 0.1.
+    """
+    allowed = f"{lo / 10:.1f}..{hi / 10:.1f} {unit}"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise FieldRangeError(field, value, f"a number, {allowed}")
+    if not math.isfinite(value):
+        raise FieldRangeError(field, value, allowed)
+    raw = round(value * 10)
+    if not lo <= raw <= hi:
+        raise FieldRangeError(field, value, allowed)
+    return raw
+
+
+def tenths(field: str, obj: object, lo: int, hi: int, unit: str) -> None:
+    """Validate and quantise attribute ``field`` of ``obj`` in place."""
+    set_field(obj, field, to_tenths(field, getattr(obj, field), lo, hi, unit) / 10)
+
+
+def raw_tenths(value: float) -> int:
+    """Wire units of an already-validated tenths field."""
+    return round(value * 10)
+
+
+def need_len(name: str, data: bytes, *lengths: int) -> None:
+    if len(data) not in lengths:
+        want = " or ".join(str(n) for n in lengths)
+        raise DecodeError(f"{name}: payload is {len(data)} bytes, expected {want}")
+
+
+# --- message base classes ---------------------------------------------------------------
+
+
+class Message:
+    """Base of every codec. Subclasses are frozen dataclasses."""
+
+    CMD_SET: ClassVar[int]
+    CMD_ID: ClassVar[int]
+    NAME: ClassVar[str]
+    #: Enum fields may hold values this library does not know (replies and pushes).
+    ALLOW_UNKNOWN: ClassVar[bool] = False
+
+    def encode(self) -> bytes:
+        raise NotImplementedError
+
+    @classmethod
+    def decode(cls: type[M], data: bytes) -> M:
+        raise NotImplementedError
+
+    @classmethod
+    def _build(cls: type[M], **kwargs: Any) -> M:
+        """Construct while decoding: a validation failure is a :class:`DecodeError`."""
+        try:
+            return cls(**kwargs)
+        except FieldRangeError as exc:
+            raise DecodeError(f"{cls.NAME}: {exc}") from exc
+
+    def to_fields(self) -> dict[str, Any]:
+        """The JSON ``fields`` object of ``vectors/README.md``."""
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            out[f.name] = to_json(getattr(self, f.name))
+        return out
+
+    @classmethod
+    def from_fields(cls: type[M], fields: Mapping[str, Any]) -> M:
+        """Inverse of :meth:`to_fields` (JSON names of enums accepted)."""
+        kwargs: dict[str, Any] = {}
+        hints = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+        for key, value in fields.items():
+            if key not in hints:
+                raise FieldRangeError(key, value, f"a field of {cls.NAME}: {', '.join(hints)}")
+            kwargs[key] = value
+        return cls(**kwargs)
+
+
+def to_json(value: Any) -> Any:
+    if isinstance(value, DjirEnum):
+        return _json_name(value)
+    if isinstance(value, (bytes, bytearray)):
+        return bytes(value).hex()
+    if isinstance(value, (list, tuple)):
+        return [v.to_fields() if isinstance(v, Message) or hasattr(v, "to_fields") else to_json(v) for v in value]
+    return value
+
+
+def enum_field(obj: object, field: str, cls: type[E]) -> None:
+    """Validate/coerce enum attribute ``field`` of message ``obj`` in place."""
+    allow = bool(getattr(obj, "ALLOW_UNKNOWN", False))
+    set_field(obj, field, _from_json_name(cls, field, getattr(obj, field), allow))
+
+
+class Command(Message):
+    """A command frame's payload, host to gimbal (``encode`` omits CmdSet/CmdID)."""
+
+    #: Whether the gimbal answers this command.
+    HAS_REPLY: ClassVar[bool] = True
+
+    def expects_reply(self) -> bool:
+        """Whether the gimbal answers this particular command."""
+        return self.HAS_REPLY
+
+
+class Push(Command):
+    """A command frame the gimbal sends on its own (0E/08, 0E/10): never answered."""
+
+    HAS_REPLY: ClassVar[bool] = False
+    ALLOW_UNKNOWN: ClassVar[bool] = True
+
+
+class Reply(Message):
+    """A reply body (starting with the return code)."""
+
+    ALLOW_UNKNOWN: ClassVar[bool] = True
+    return_code: ReturnCode
+
+    @property
+    def ok(self) -> bool:
+        return self.return_code == ReturnCode.SUCCESS
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class StatusReply(Reply):
+    """A reply that is only a return code (and the form any failed reply may take)."""
+
+    NAME: ClassVar[str] = "status"
+    return_code: ReturnCode = ReturnCode.SUCCESS
+
+    def __post_init__(self) -> None:
+        enum_field(self, "return_code", ReturnCode)
+
+    def encode(self) -> bytes:
+        return bytes([self.return_code])
+
+    @classmethod
+    def decode(cls, data: bytes) -> StatusReply:
+        need_len(cls.NAME, data, 1)
+        return cls._build(return_code=data[0])

@@ -1,0 +1,126 @@
+"""Messages in packets: CmdSet/CmdID, the two reply layouts, and turning packets into
+typed messages (the layer between framing and the per-command codecs)."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+from ..errors import DecodeError, FieldRangeError, UnknownCommandError
+from .commands._base import Command, Reply
+from .packet import CMD_TYPE_NO_REPLY, CMD_TYPE_REPLY, CMD_TYPE_REPLY_REQUIRED, Packet
+from .registry import CMD_SETS, REGISTRY, decode_command, decode_reply
+
+__all__ = ["ReplyLayout", "command_packet", "reply_packet", "Decoded", "decode", "reply_layout"]
+
+
+class ReplyLayout(str, enum.Enum):
+    """Where a reply's body starts.
+
+    ``LATEST`` (firmware since protocol 2.2.0.5): DATA = CmdSet, CmdID, body.
+    ``LEGACY`` (older firmware, the v2.2 document's Figure 4): DATA = body.
+    """
+
+    LATEST = "latest"
+    LEGACY = "legacy"
+
+
+def command_packet(cmd: Command, seq: int, cmd_type: int | None = None) -> Packet:
+    """Frame a command. ``cmd_type`` defaults to 0x03 (reply required) or 0x00 when the
+    command is never answered."""
+    if cmd_type is None:
+        cmd_type = CMD_TYPE_REPLY_REQUIRED if cmd.expects_reply() else CMD_TYPE_NO_REPLY
+    if cmd_type & 0x20:
+        raise FieldRangeError("cmd_type", cmd_type, "a command frame type (bit 5 clear)")
+    return Packet(data=bytes([cmd.CMD_SET, cmd.CMD_ID]) + cmd.encode(), seq=seq, cmd_type=cmd_type)
+
+
+def reply_packet(
+    cmd_set: int,
+    cmd_id: int,
+    reply: Reply,
+    seq: int,
+    layout: ReplyLayout | str = ReplyLayout.LATEST,
+    cmd_type: int = CMD_TYPE_REPLY,
+) -> Packet:
+    """Frame a reply to CmdSet/CmdID in either layout (the emulator produces both)."""
+    layout = ReplyLayout(layout)
+    body = reply.encode()
+    data = body if layout is ReplyLayout.LEGACY else bytes([cmd_set, cmd_id]) + body
+    return Packet(data=data, seq=seq, cmd_type=cmd_type)
+
+
+def reply_layout(data: bytes) -> ReplyLayout:
+    """Tell the layout from the data: a legacy body starts with a return code
+    (0x00, 0x01, 0x02, 0xFF), never with a CmdSet (0x0D, 0x0E)."""
+    return ReplyLayout.LATEST if len(data) >= 2 and data[0] in CMD_SETS else ReplyLayout.LEGACY
+
+
+@dataclass(frozen=True)
+class Decoded:
+    """A packet read as a message.
+
+    ``error`` is None when ``message`` was decoded; otherwise one of ``encrypted``,
+    ``unknown_command``, ``unpaired_reply`` or ``bad_payload``, and ``detail`` says why.
+    """
+
+    packet: Packet
+    cmd_set: int | None
+    cmd_id: int | None
+    name: str | None
+    layout: ReplyLayout | None
+    payload: bytes
+    message: Command | Reply | None
+    error: str | None = None
+    detail: str = ""
+
+    @property
+    def is_reply(self) -> bool:
+        return self.packet.is_reply
+
+    @property
+    def is_push(self) -> bool:
+        spec = REGISTRY.get((self.cmd_set or -1, self.cmd_id or -1))
+        return spec is not None and spec.is_push and not self.is_reply
+
+
+def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
+    """Read a packet as a command or reply.
+
+    ``request`` gives (CmdSet, CmdID) of the command this reply answers, when known;
+    a legacy reply cannot be decoded without it.
+    """
+    data = packet.data
+    if packet.is_encrypted:
+        return Decoded(packet, None, None, None, None, data, None, "encrypted", "ENC type is not 0")
+    layout: ReplyLayout | None = None
+    if packet.is_reply:
+        layout = reply_layout(data)
+        if layout is ReplyLayout.LATEST:
+            cmd_set, cmd_id, payload = data[0], data[1], data[2:]
+        elif request is not None:
+            (cmd_set, cmd_id), payload = request, data
+        else:
+            return Decoded(
+                packet, None, None, None, layout, data, None, "unpaired_reply", "no command seen for this SEQ"
+            )
+    else:
+        if len(data) < 2:
+            return Decoded(
+                packet, None, None, None, None, data, None, "bad_payload", "command shorter than CmdSet/CmdID"
+            )
+        cmd_set, cmd_id, payload = data[0], data[1], data[2:]
+    spec = REGISTRY.get((cmd_set, cmd_id))
+    if spec is None:
+        return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", "not in the registry")
+    try:
+        message: Command | Reply
+        if packet.is_reply:
+            message = decode_reply(cmd_set, cmd_id, payload)
+        else:
+            message = decode_command(cmd_set, cmd_id, payload)
+    except UnknownCommandError as exc:  # pragma: no cover - guarded above
+        return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", str(exc))
+    except DecodeError as exc:
+        return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", str(exc))
+    return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, message)

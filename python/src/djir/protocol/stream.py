@@ -1,0 +1,163 @@
+"""Stream reassembly: turn arbitrary byte chunks into packets.
+
+The rules (shared with the C library, written down in ``vectors/README.md``):
+
+1. discard bytes until SOF (0xAA), counting them;
+2. with 3 bytes, check the 10-bit length against ``17..max_len``;
+3. with 12 bytes, check the header CRC16;
+4. with ``length`` bytes, check the CRC32;
+5. emit the packet and go on after it.
+
+Any failure drops only the SOF byte and resumes the hunt from the next byte, so a real
+packet that starts inside a false one is never lost. Decisions are taken only once enough
+bytes are present, so the output does not depend on how the input was split. Memory is
+bounded by ``max_len``: at most one candidate packet is ever buffered.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from ..errors import FieldRangeError
+from .crc import crc16, crc32
+from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet
+
+__all__ = ["StreamError", "StreamStats", "Reassembler"]
+
+_SOF_BYTES = bytes([SOF])
+
+
+@dataclass(frozen=True, slots=True)
+class StreamError:
+    """Something the reassembler had to skip.
+
+    ``kind`` is one of ``skipped`` (a run of non-SOF bytes; ``nbytes`` says how many),
+    ``bad_length``, ``bad_crc16``, ``bad_crc32`` (a false SOF, dropped) and ``truncated``
+    (at flush: an SOF whose packet never completed; ``nbytes`` were buffered).
+    """
+
+    kind: str
+    nbytes: int = 0
+
+
+@dataclass(slots=True)
+class StreamStats:
+    """Counters of everything the reassembler saw; they only ever grow."""
+
+    packets: int = 0
+    bad_crc16: int = 0
+    bad_crc32: int = 0
+    bad_length: int = 0
+    skipped_bytes: int = 0
+    truncated: int = 0
+
+    def as_dict(self) -> dict[str, int]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+class Reassembler:
+    """Feed it bytes; it returns packets and :class:`StreamError` events in stream order."""
+
+    __slots__ = ("_buf", "_header_ok", "_skip_run", "max_len", "stats")
+
+    def __init__(self, max_len: int = MAX_PACKET_LEN) -> None:
+        if not MIN_PACKET_LEN <= max_len <= MAX_PACKET_LEN:
+            raise FieldRangeError("max_len", max_len, f"{MIN_PACKET_LEN}..{MAX_PACKET_LEN}")
+        self.max_len = max_len
+        self.stats = StreamStats()
+        self._buf = bytearray()
+        self._skip_run = 0
+        # The candidate at the start of _buf already passed its CRC16 (saves redoing it
+        # while the rest of a long packet trickles in, 8 bytes per CAN frame).
+        self._header_ok = False
+
+    @property
+    def buffered(self) -> int:
+        """Bytes held for an incomplete candidate packet (never more than ``max_len``)."""
+        return len(self._buf)
+
+    def feed(self, data: bytes | bytearray | memoryview) -> list[Packet | StreamError]:
+        """Consume ``data``; return what it completed."""
+        buf = self._buf
+        buf += data
+        out: list[Packet | StreamError] = []
+        n = len(buf)
+        i = 0
+        stats = self.stats
+        max_len = self.max_len
+        while i < n:
+            if buf[i] != SOF:
+                j = buf.find(_SOF_BYTES, i)
+                if j < 0:
+                    self._skip_run += n - i
+                    i = n
+                    break
+                self._skip_run += j - i
+                i = j
+            if self._skip_run:
+                out.append(StreamError("skipped", self._skip_run))
+                stats.skipped_bytes += self._skip_run
+                self._skip_run = 0
+            if n - i < 3:
+                break
+            length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
+            if length < MIN_PACKET_LEN or length > max_len:
+                stats.bad_length += 1
+                out.append(StreamError("bad_length"))
+                i += 1
+                continue
+            if not self._header_ok:
+                if n - i < HEADER_LEN:
+                    break
+                if crc16(buf[i : i + 10]) != buf[i + 10] | (buf[i + 11] << 8):
+                    stats.bad_crc16 += 1
+                    out.append(StreamError("bad_crc16"))
+                    i += 1
+                    continue
+            if n - i < length:
+                self._header_ok = True
+                break
+            self._header_ok = False
+            end = i + length
+            if crc32(buf[i : end - 4]) != int.from_bytes(buf[end - 4 : end], "little"):
+                stats.bad_crc32 += 1
+                out.append(StreamError("bad_crc32"))
+                i += 1
+                continue
+            verlen = buf[i + 1] | (buf[i + 2] << 8)
+            out.append(
+                Packet(
+                    data=bytes(buf[i + HEADER_LEN : end - 4]),
+                    seq=buf[i + 8] | (buf[i + 9] << 8),
+                    cmd_type=buf[i + 3],
+                    enc=buf[i + 4],
+                    version=verlen >> 10,
+                    reserved=bytes(buf[i + 5 : i + 8]),
+                )
+            )
+            stats.packets += 1
+            i = end
+        if i:
+            del buf[:i]
+        return out
+
+    def flush(self) -> list[Packet | StreamError]:
+        """End of input: report what is left over and re-scan it after each false SOF."""
+        out: list[Packet | StreamError] = []
+        while self._buf:
+            self.stats.truncated += 1
+            out.append(StreamError("truncated", len(self._buf)))
+            del self._buf[0]
+            self._header_ok = False
+            out += self.feed(b"")
+        if self._skip_run:
+            out.append(StreamError("skipped", self._skip_run))
+            self.stats.skipped_bytes += self._skip_run
+            self._skip_run = 0
+        return out
+
+    def reset(self) -> None:
+        """Forget any partial packet (counters are kept)."""
+        self._buf.clear()
+        self._skip_run = 0
+        self._header_ok = False
