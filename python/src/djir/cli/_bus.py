@@ -1,0 +1,167 @@
+"""Opening the CAN bus for a command: the adapter (with errors that say how to fix it),
+the ``--sim`` emulator, and the ``-v`` frame log.
+
+Everything here is undone by the :class:`contextlib.ExitStack` of the command
+(``ctx.with_resource``), so the emulator, the bus and the adapter are closed on every path,
+Ctrl-C included.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import sys
+import time
+from collections.abc import Iterator
+from typing import Any, TextIO
+
+import can
+
+from ..decode import DecodeDriver
+from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
+from ._exit import AdapterError
+from ._settings import BusConfig, Settings
+
+__all__ = ["open_bus", "adapter_hint", "FrameLogBus", "sim_emulator", "bus_session"]
+
+
+def adapter_hint(cfg: BusConfig) -> str:
+    """What to check for this kind of adapter."""
+    ch = cfg.channel or "can0"
+    rate = cfg.bitrate or 1_000_000
+    if cfg.interface == "socketcan":
+        return (
+            f"hint: bring the interface up at {rate} bit/s with\n"
+            f"  sudo ip link set {ch} up type can bitrate {rate}\n"
+            f"and check it with `ip -details link show {ch}` (state UP, bitrate {rate}). "
+            "A candleLight/gs_usb adapter appears as can0 once its kernel driver is loaded. "
+            "If this kernel has no CAN support (no AF_CAN), use an slcan adapter: "
+            "--interface slcan --channel /dev/ttyACM0"
+        )
+    if cfg.interface == "slcan":
+        return (
+            "hint: the channel is the adapter's serial device, e.g. --channel /dev/ttyACM0 "
+            "(see `ls /dev/ttyACM* /dev/ttyUSB*`; add @115200 for a fixed baud rate, e.g. /dev/ttyUSB0@115200). "
+            "Is the adapter plugged in, running slcan firmware, and not held by another program? "
+            "You may need to be in the dialout group."
+        )
+    if cfg.interface == "gs_usb":
+        return (
+            "hint: gs_usb needs pyusb and libusb and access to the USB device (udev rule or root); "
+            "on Linux the gs_usb kernel driver is simpler: --interface socketcan --channel can0"
+        )
+    if cfg.interface == "pcan":
+        return "hint: install PEAK's PCAN-Basic library; the channel is e.g. PCAN_USBBUS1"
+    if cfg.interface == "kvaser":
+        return "hint: install Kvaser CANlib; the channel is the channel number, e.g. 0"
+    if cfg.interface == "vector":
+        return "hint: install the Vector XL driver library and assign the channel in Vector Hardware Config"
+    return "hint: see python-can's documentation of this interface for its channel names and drivers"
+
+
+def open_bus(cfg: BusConfig, *, receive_own_messages: bool = False) -> can.BusABC:
+    """Open the adapter or raise :class:`AdapterError` (exit 3) naming interface and channel."""
+    kwargs = cfg.kwargs()
+    if receive_own_messages:
+        kwargs["receive_own_messages"] = True
+    try:
+        return can.Bus(**kwargs)
+    except (can.CanError, OSError, ValueError, ImportError, TypeError, AttributeError) as exc:
+        detail = str(exc) or type(exc).__name__
+        raise AdapterError(f"cannot open the CAN adapter ({cfg.describe()}): {detail}\n{adapter_hint(cfg)}") from None
+    except Exception as exc:  # serial.SerialException and other driver-specific errors
+        detail = str(exc) or type(exc).__name__
+        raise AdapterError(f"cannot open the CAN adapter ({cfg.describe()}): {detail}\n{adapter_hint(cfg)}") from None
+
+
+class FrameLogBus(can.BusABC):  # type: ignore[misc]
+    """Wraps a bus and logs every frame sent and received, and each packet they complete.
+
+    The log goes to stderr so ``--json`` output on stdout stays machine-readable.
+    """
+
+    def __init__(self, inner: can.BusABC, out: TextIO | None = None) -> None:
+        self.inner = inner
+        self.out = out or sys.stderr
+        self._decoders = {"tx": DecodeDriver(), "rx": DecodeDriver()}
+        self._t0 = time.monotonic()
+        super().__init__(channel=getattr(inner, "channel_info", "log"))
+        self.channel_info = f"log({getattr(inner, 'channel_info', '?')})"
+
+    def _log(self, direction: str, msg: can.Message) -> None:
+        t = time.monotonic() - self._t0
+        ident = f"{msg.arbitration_id:08X}" if msg.is_extended_id else f"{msg.arbitration_id:03X}"
+        self.out.write(f"{t:9.4f} {direction} {ident}#{bytes(msg.data).hex().upper()}\n")
+        if not msg.is_extended_id and msg.arbitration_id in (HOST_TX_ID, GIMBAL_TX_ID):
+            # One decoder per direction; replies pair with commands seen on the other one.
+            for obj in self._decoders[direction].feed_line(f"{msg.arbitration_id:03X}#{bytes(msg.data).hex()}"):
+                self.out.write(f"{'':9} {direction} = {_summary(obj)}\n")
+        self.out.flush()
+
+    def send(self, msg: can.Message, timeout: float | None = None) -> None:
+        self.inner.send(msg, timeout)
+        self._log("tx", msg)
+
+    def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
+        msg = self.inner.recv(timeout)
+        if msg is not None:
+            self._log("rx", msg)
+        return msg, True
+
+    def _apply_filters(self, filters: Any) -> None:
+        self.inner.set_filters(filters)
+
+    def shutdown(self) -> None:
+        super().shutdown()
+        self.inner.shutdown()
+
+
+def _summary(obj: dict[str, Any]) -> str:
+    if "name" not in obj:
+        return " ".join(f"{k}={v}" for k, v in obj.items())
+    kind = "reply" if obj["is_reply"] else "cmd"
+    name = obj["name"] or f"{obj['cmd_set']}/{obj['cmd_id']}"
+    text = f"{kind} {name} seq={obj['seq']}"
+    if obj.get("fields") is not None:
+        text += " " + " ".join(f"{k}={v}" for k, v in obj["fields"].items())
+    if "error" in obj:
+        text += f" error={obj['error']}"
+    return text
+
+
+@contextlib.contextmanager
+def sim_emulator(settings: Settings) -> Iterator[Any]:
+    """Run the emulator in this process on the ``--sim`` virtual channel."""
+    try:
+        emulator_mod: Any = importlib.import_module("djir.emulator")
+    except ImportError as exc:  # pragma: no cover - the emulator ships with the package
+        raise AdapterError(f"--sim needs djir.emulator, which is not available: {exc}") from None
+    bus = can.Bus(interface="virtual", channel=settings.sim_channel)
+    emu = emulator_mod.Emulator(bus)
+    try:
+        start = getattr(emu, "start", None)
+        if start is not None:
+            start()
+        yield emu
+    finally:
+        for name in ("stop", "close"):
+            fn = getattr(emu, name, None)
+            if fn is not None:
+                fn()
+                break
+        bus.shutdown()
+
+
+@contextlib.contextmanager
+def bus_session(settings: Settings, *, receive_own_messages: bool = False) -> Iterator[can.BusABC]:
+    """The bus a command works on: the emulator first (with ``--sim``), then the adapter,
+    then the frame log (with ``-v``)."""
+    cfg = settings.bus_config()
+    with contextlib.ExitStack() as stack:
+        if settings.sim:
+            stack.enter_context(sim_emulator(settings))
+        bus = open_bus(cfg, receive_own_messages=receive_own_messages)
+        stack.callback(bus.shutdown)
+        if settings.verbose:
+            bus = FrameLogBus(bus)
+        yield bus

@@ -1,0 +1,231 @@
+"""Global options shared by every subcommand, and where the bus settings come from.
+
+Precedence, highest first: the command line, the ``DJIR_*`` environment variables,
+python-can's own configuration (``CAN_INTERFACE``/``CAN_CHANNEL``/``CAN_BITRATE`` and the
+``[default]`` section of ``~/can.conf``, ``/etc/can.conf``, ``~/.can`` or ``~/.canrc``), then the defaults
+(bitrate 1000000). The options are accepted both before and after the subcommand name
+(``djir --json angles`` and ``djir angles --json``), because both are natural to type.
+"""
+
+from __future__ import annotations
+
+import os
+import uuid
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+import click
+
+from ._exit import usage_error
+
+__all__ = [
+    "Settings",
+    "BusConfig",
+    "global_options",
+    "get_settings",
+    "DEFAULT_BITRATE",
+    "DEFAULT_TIMEOUT",
+    "ENV_INTERFACE",
+    "ENV_CHANNEL",
+    "ENV_BITRATE",
+    "ENV_TIMEOUT",
+]
+
+DEFAULT_BITRATE = 1_000_000
+DEFAULT_TIMEOUT = 1.0
+ENV_INTERFACE = "DJIR_INTERFACE"
+ENV_CHANNEL = "DJIR_CHANNEL"
+ENV_BITRATE = "DJIR_BITRATE"
+ENV_TIMEOUT = "DJIR_TIMEOUT"
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+@dataclass
+class BusConfig:
+    """What :func:`can.Bus` gets. ``extra`` holds further keys from python-can's config."""
+
+    interface: str
+    channel: str | None
+    bitrate: int | None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def kwargs(self) -> dict[str, Any]:
+        out: dict[str, Any] = dict(self.extra)
+        out["interface"] = self.interface
+        if self.channel is not None:
+            out["channel"] = self.channel
+        if self.bitrate is not None and self.interface != "virtual":
+            out["bitrate"] = self.bitrate
+        return out
+
+    def describe(self) -> str:
+        return f"interface {self.interface!r}, channel {self.channel!r}"
+
+
+@dataclass
+class Settings:
+    """The global options after parsing (``ctx.obj`` of every command)."""
+
+    interface: str | None = None
+    channel: str | None = None
+    bitrate: int | None = None
+    sim: bool = False
+    json: bool = False
+    timeout: float = DEFAULT_TIMEOUT
+    verbose: int = 0
+    #: The virtual-bus channel of ``--sim`` (unique per process, so parallel runs never meet).
+    sim_channel: str = field(default_factory=lambda: f"djir-sim-{os.getpid()}-{uuid.uuid4().hex[:8]}")
+
+    def bus_config(self) -> BusConfig:
+        """Resolve the bus from options, environment and python-can's configuration."""
+        if self.sim:
+            return BusConfig("virtual", self.sim_channel, None)
+        import can
+        import can.util
+
+        given: dict[str, Any] = {}
+        if self.interface:
+            given["interface"] = self.interface
+        if self.channel:
+            given["channel"] = self.channel
+        if self.bitrate is not None:
+            given["bitrate"] = self.bitrate
+        try:
+            cfg: dict[str, Any] = dict(can.util.load_config(config=given))
+        except can.CanInterfaceNotImplementedError:
+            if not self.interface and not _configured_interface():
+                raise usage_error(
+                    "no CAN adapter given: pass --interface and --channel (or set "
+                    f"{ENV_INTERFACE}/{ENV_CHANNEL}, or python-can's ~/.canrc), or use --sim for the "
+                    "built-in emulator. Example: djir --interface socketcan --channel can0 version"
+                ) from None
+            name = self.interface or _configured_interface()
+            valid = ", ".join(sorted(can.VALID_INTERFACES))
+            raise usage_error(
+                f"invalid value for --interface: {name!r} is not a python-can interface ({valid})"
+            ) from None
+        except ValueError as exc:  # python-can's own config validation
+            raise usage_error(f"python-can configuration: {exc}") from None
+        interface = str(cfg.pop("interface"))
+        channel = cfg.pop("channel", None)
+        bitrate = cfg.pop("bitrate", None)
+        extra = {k: v for k, v in cfg.items() if v is not None}
+        return BusConfig(
+            interface,
+            None if channel is None else str(channel),
+            int(bitrate) if bitrate is not None else DEFAULT_BITRATE,
+            extra,
+        )
+
+
+def _configured_interface() -> str | None:
+    import can.util
+
+    for source in (can.util.load_environment_config(), can.util.load_file_config()):
+        value = source.get("interface") or source.get("bustype")
+        if value:
+            return str(value)
+    return None
+
+
+def get_settings(ctx: click.Context | None = None) -> Settings:
+    ctx = ctx or click.get_current_context()
+    return ctx.ensure_object(Settings)
+
+
+def _setter(name: str, *, subcommand: bool) -> Callable[[click.Context, click.Parameter, Any], None]:
+    def callback(ctx: click.Context, param: click.Parameter, value: Any) -> None:
+        settings = get_settings(ctx)
+        if subcommand:
+            # After the subcommand name: only what was actually typed overrides the group's value.
+            source = ctx.get_parameter_source(param.name or "")
+            if source is not click.core.ParameterSource.COMMANDLINE:
+                return
+        if name == "verbose":
+            settings.verbose = max(settings.verbose, int(value))
+        elif value is not None:
+            setattr(settings, name, value)
+
+    return callback
+
+
+def global_options(*, subcommand: bool) -> Callable[[F], F]:
+    """The bus and output options. On the group they also read the ``DJIR_*`` variables."""
+
+    def env(name: str) -> str | None:
+        return None if subcommand else name
+
+    def decorate(f: F) -> F:
+        opts = [
+            click.option(
+                "--interface",
+                "-i",
+                metavar="NAME",
+                envvar=env(ENV_INTERFACE),
+                expose_value=False,
+                callback=_setter("interface", subcommand=subcommand),
+                help="python-can interface: socketcan, slcan, gs_usb, pcan, kvaser, virtual, ... "
+                f"[env {ENV_INTERFACE}]",
+            ),
+            click.option(
+                "--channel",
+                "-c",
+                metavar="NAME",
+                envvar=env(ENV_CHANNEL),
+                expose_value=False,
+                callback=_setter("channel", subcommand=subcommand),
+                help=f"Adapter channel: can0, /dev/ttyACM0, PCAN_USBBUS1, ... [env {ENV_CHANNEL}]",
+            ),
+            click.option(
+                "--bitrate",
+                "-b",
+                type=click.IntRange(10_000, 1_000_000),
+                metavar="BIT/S",
+                envvar=env(ENV_BITRATE),
+                expose_value=False,
+                callback=_setter("bitrate", subcommand=subcommand),
+                help=f"CAN bitrate; the gimbal uses 1000000 [default: 1000000; env {ENV_BITRATE}]",
+            ),
+            click.option(
+                "--sim",
+                is_flag=True,
+                default=None,
+                expose_value=False,
+                callback=_setter("sim", subcommand=subcommand),
+                help="Talk to the built-in emulator on an in-process virtual bus (no hardware).",
+            ),
+            click.option(
+                "--json",
+                "json_",
+                is_flag=True,
+                default=None,
+                expose_value=False,
+                callback=_setter("json", subcommand=subcommand),
+                help="Machine-readable output: JSON (one object per line for streams).",
+            ),
+            click.option(
+                "--timeout",
+                "-t",
+                type=click.FloatRange(0.01, 60.0),
+                metavar="SECONDS",
+                envvar=env(ENV_TIMEOUT),
+                expose_value=False,
+                callback=_setter("timeout", subcommand=subcommand),
+                help=f"How long to wait for each reply [default: {DEFAULT_TIMEOUT}; env {ENV_TIMEOUT}]",
+            ),
+            click.option(
+                "--verbose",
+                "-v",
+                count=True,
+                expose_value=False,
+                callback=_setter("verbose", subcommand=subcommand),
+                help="Log every CAN frame sent and received (and the packets they form) on stderr.",
+            ),
+        ]
+        for opt in reversed(opts):
+            f = opt(f)
+        return f
+
+    return decorate
