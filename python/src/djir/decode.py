@@ -9,15 +9,16 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from typing import Any
 
 from .protocol.message import decode
 from .protocol.packet import MAX_PACKET_LEN, Packet
+from .protocol.registry import command_from_fields, reply_from_fields
 from .protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
 from .protocol.stream import Reassembler, StreamError
 
-__all__ = ["DecodeDriver", "decode_lines", "dumps", "STATS_KEYS"]
+__all__ = ["DecodeDriver", "decode_lines", "dumps", "packet_from_object", "STATS_KEYS"]
 
 STATS_KEYS = (
     "packets",
@@ -146,3 +147,25 @@ def decode_lines(lines: Iterable[str], *, stats: bool = False, max_len: int = MA
         yield dumps(obj)
     if stats:
         yield dumps({"stats": driver.stats()})
+
+
+def packet_from_object(obj: Mapping[str, Any]) -> Packet:
+    """Inverse of :meth:`DecodeDriver.packet_object`: the packet a decoded object describes.
+
+    When ``fields`` is set the data is re-encoded from ``name`` and ``fields`` (so this
+    checks the encoders); otherwise it is rebuilt from ``cmd_set``, ``cmd_id``, ``layout``
+    and the raw ``payload``.
+    """
+    is_reply = bool(obj["is_reply"])
+    fields = obj.get("fields")
+    if fields is not None:
+        name = obj["name"]
+        body = (reply_from_fields(name, fields) if is_reply else command_from_fields(name, fields)).encode()
+    else:
+        body = bytes.fromhex(obj["payload"])
+    cmd_set, cmd_id = obj.get("cmd_set"), obj.get("cmd_id")
+    if obj.get("enc") or (is_reply and obj.get("layout") != "latest") or cmd_set is None or cmd_id is None:
+        data = body
+    else:
+        data = bytes([cmd_set, cmd_id]) + body
+    return Packet(data=data, seq=obj["seq"], cmd_type=obj["cmd_type"], enc=obj.get("enc", 0))

@@ -20,6 +20,7 @@ __all__ = [
     "CRC32_LEN",
     "MIN_PACKET_LEN",
     "MAX_PACKET_LEN",
+    "MAX_DATA_LEN",
     "CMD_TYPE_REPLY_FRAME",
     "CMD_TYPE_NO_REPLY",
     "CMD_TYPE_REPLY_REQUIRED",
@@ -68,8 +69,10 @@ class Packet:
         _check("version", self.version, 0, 0x3F)
         if len(self.reserved) != 3:
             raise FieldRangeError("reserved", self.reserved, "exactly 3 bytes")
-        if len(self.data) > MAX_DATA_LEN:
-            raise FieldRangeError("data", f"{len(self.data)} bytes", f"0..{MAX_DATA_LEN} bytes")
+        if not 1 <= len(self.data) <= MAX_DATA_LEN:
+            # A packet always carries at least one data byte (a legacy reply's return
+            # code); an empty one would frame to 16 bytes, below the minimum length.
+            raise FieldRangeError("data", f"{len(self.data)} bytes", f"1..{MAX_DATA_LEN} bytes")
 
     @property
     def is_reply(self) -> bool:
@@ -88,7 +91,9 @@ class Packet:
 
     @property
     def is_encrypted(self) -> bool:
-        return self.encryption != 0
+        """ENC is not 0: an encryption type (bits 7..5) or a padding length (bits 4..0,
+        which only encryption uses). Such data is not plain and is never guessed at."""
+        return self.enc != 0
 
     def encode(self) -> bytes:
         return encode_packet(self)

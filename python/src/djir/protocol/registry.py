@@ -25,6 +25,7 @@ __all__ = [
     "decode_command",
     "decode_reply",
     "command_from_fields",
+    "reply_from_fields",
 ]
 
 
@@ -42,6 +43,9 @@ class CommandSpec:
     decode_reply_body: Callable[[bytes], Reply] | None
     #: A gimbal-to-host push (0E/08, 0E/10) rather than a host command.
     is_push: bool = False
+    #: The reply codec classes (several when a byte of the body selects a layout); empty
+    #: when the command is never answered.
+    replies: tuple[type[Reply], ...] = ()
 
     @property
     def key(self) -> tuple[int, int]:
@@ -56,7 +60,11 @@ def _spec(
     decoder: Callable[[bytes], Command] | None = None,
     also: tuple[type[Command], ...] = (),
     push: bool = False,
+    replies: tuple[type[Reply], ...] | None = None,
 ) -> CommandSpec:
+    if replies is None:
+        owner = getattr(reply, "__self__", None)
+        replies = (owner,) if isinstance(owner, type) and issubclass(owner, Reply) else ()
     return CommandSpec(
         cls.CMD_SET,
         cls.CMD_ID,
@@ -66,6 +74,7 @@ def _spec(
         decoder or cls.decode,
         reply,
         push,
+        replies,
     )
 
 
@@ -100,6 +109,7 @@ _SPECS = [
         g.decode_focus_reply,
         decoder=g.decode_focus_motor,
         also=(g.FocusSetPosition, g.FocusGetPosition),
+        replies=(g.FocusCalibrateReply, g.FocusPositionReply),
     ),
     _spec(cam.CameraControl, "camera shutter, recording, centre focus", StatusReply.decode),
     _spec(cam.GetCameraStatus, "camera recording state", cam.CameraStatusReply.decode),
@@ -149,9 +159,32 @@ def command_from_fields(name: str, fields: Mapping[str, Any]) -> Command:
     if len(spec.commands) == 1:
         return spec.commands[0].from_fields(fields)
     # 0E/0A and 0E/12: the first field picks the layout.
-    key = "device_type" if "device_type" in fields else "sub_command"
+    key = "device_type" if spec.key == (g.GIMBAL, 0x0A) else "sub_command"
     choices = {cls.__dataclass_fields__[key].default.name.lower(): cls for cls in spec.commands}  # type: ignore[attr-defined]
     cls = choices.get(str(fields.get(key)))
     if cls is None:
         raise FieldRangeError(key, fields.get(key), ", ".join(choices))
+    return cls.from_fields(fields)
+
+
+def reply_from_fields(name: str, fields: Mapping[str, Any]) -> Reply:
+    """Build a reply to command ``name`` from its JSON ``fields`` (``vectors/README.md``).
+
+    A reply given only a ``return_code`` is a :class:`StatusReply`: the whole reply of
+    most commands, and the cut-short form a failed reply of any command may take.
+    """
+    spec = BY_NAME.get(name)
+    if spec is None:
+        raise UnknownCommandError(f"no command named {name!r}")
+    if not spec.replies:
+        raise FieldRangeError("name", name, "a command that is answered")
+    if set(fields) == {"return_code"}:
+        return StatusReply.from_fields(fields)
+    if len(spec.replies) == 1:
+        return spec.replies[0].from_fields(fields)
+    # 0E/12: the sub-command picks the layout.
+    choices = {cls.__dataclass_fields__["sub_command"].default.name.lower(): cls for cls in spec.replies}  # type: ignore[attr-defined]
+    cls = choices.get(str(fields.get("sub_command")))
+    if cls is None:
+        raise FieldRangeError("sub_command", fields.get("sub_command"), ", ".join(choices))
     return cls.from_fields(fields)

@@ -147,7 +147,9 @@ def to_tenths(field: str, value: object, lo: int, hi: int, unit: str) -> int:
     allowed = f"{lo / 10:.1f}..{hi / 10:.1f} {unit}"
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise FieldRangeError(field, value, f"a number, {allowed}")
-    if not math.isfinite(value):
+    # Check the magnitude before scaling: value * 10 overflows to inf (and round() then
+    # raises OverflowError) for huge floats; anything that far out is out of range anyway.
+    if not math.isfinite(value) or abs(value) > (abs(lo) + abs(hi)) / 10 + 1:
         raise FieldRangeError(field, value, allowed)
     raw = round(value * 10)
     if not lo <= raw <= hi:

@@ -58,6 +58,9 @@ class FollowFunction:
 
     ID: ClassVar[int] = FOLLOW_FUNCTION
     NAME: ClassVar[str] = "follow_function"
+    #: Bits 5..3 hold 0..7 but only 0..3 have names; a gimbal may report the others, and
+    #: a read-modify-write must be able to send them back, so unknown modes are kept.
+    ALLOW_UNKNOWN: ClassVar[bool] = True
     roll_mode: RollMode = RollMode.THREE_AXIS
     reserved: int = 0
 
@@ -196,14 +199,19 @@ def param_from_fields(d: Mapping[str, Any] | UserParam) -> UserParam:
     return parse_param(pid, RawParam(pid, d["raw"]).value)
 
 
-def _params(field: str, value: object, *, min_count: int) -> tuple[UserParam, ...]:
+#: The most payload bytes a packet carries after CmdSet/CmdID (1023 - 12 - 4 - 2).
+MAX_PAYLOAD = 1005
+
+
+def _params(field: str, value: object, *, min_count: int, max_bytes: int) -> tuple[UserParam, ...]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise FieldRangeError(field, value, "a list of parameters")
     params = tuple(param_from_fields(p) for p in value)
     if len(params) < min_count:
         raise FieldRangeError(field, list(params), f"at least {min_count} parameter(s)")
-    if len(encode_tlvs(params)) > 200:
-        raise FieldRangeError(field, f"{len(params)} parameters", "at most 200 bytes of TLVs")
+    size = len(encode_tlvs(params))
+    if size > max_bytes:
+        raise FieldRangeError(field, f"{len(params)} parameters ({size} bytes)", f"at most {max_bytes} bytes of TLVs")
     return params
 
 
@@ -221,8 +229,8 @@ class GetUserParams(Command):
         if isinstance(self.ids, (str, bytes)) or not isinstance(self.ids, Iterable):
             raise FieldRangeError("ids", self.ids, "a list of parameter IDs 0..255")
         ids = tuple(check_int("ids", i, 0, 0xFF) for i in self.ids)
-        if not 1 <= len(ids) <= 200:
-            raise FieldRangeError("ids", list(ids), "1..200 parameter IDs")
+        if not 1 <= len(ids) <= MAX_PAYLOAD:
+            raise FieldRangeError("ids", f"{len(ids)} IDs", f"1..{MAX_PAYLOAD} parameter IDs")
         set_field(self, "ids", ids)
 
     def encode(self) -> bytes:
@@ -249,7 +257,7 @@ class SetUserParams(Command):
     params: Sequence[UserParam] = ()
 
     def __post_init__(self) -> None:
-        set_field(self, "params", _params("params", self.params, min_count=1))
+        set_field(self, "params", _params("params", self.params, min_count=1, max_bytes=MAX_PAYLOAD))
 
     def encode(self) -> bytes:
         return encode_tlvs(self.params)
@@ -270,7 +278,7 @@ class UserParamsReply(Reply):
 
     def __post_init__(self) -> None:
         enum_field(self, "return_code", ReturnCode)
-        set_field(self, "params", _params("params", self.params, min_count=0))
+        set_field(self, "params", _params("params", self.params, min_count=0, max_bytes=MAX_PAYLOAD - 1))
 
     def get(self, param_id: int) -> UserParam | None:
         """The parameter with this ID, if the reply carries it."""
