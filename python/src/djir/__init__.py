@@ -3,13 +3,28 @@
 Not affiliated with or endorsed by DJI.
 """
 
+from .client import (
+    AngleLimits,
+    Angles,
+    Gimbal,
+    RetryPolicy,
+    Stiffness,
+    SyncGimbal,
+)
 from .errors import (
+    AutoTuneFailedError,
+    ClientClosedError,
+    ClientError,
+    CommandTimeoutError,
     DecodeError,
     DjirError,
     EncryptedPacketError,
     FieldRangeError,
     FramingError,
+    GimbalRejectedError,
+    NotReadyError,
     ProtocolError,
+    TransportError,
     UnknownCommandError,
 )
 
@@ -24,4 +39,17 @@ __all__ = [
     "DecodeError",
     "EncryptedPacketError",
     "UnknownCommandError",
+    "ClientError",
+    "CommandTimeoutError",
+    "GimbalRejectedError",
+    "TransportError",
+    "ClientClosedError",
+    "NotReadyError",
+    "AutoTuneFailedError",
+    "Gimbal",
+    "SyncGimbal",
+    "RetryPolicy",
+    "Angles",
+    "AngleLimits",
+    "Stiffness",
 ]

@@ -1,0 +1,53 @@
+"""The python-can client: :class:`Gimbal` (asyncio) and :class:`SyncGimbal` (blocking).
+
+See ``docs/python.md`` for the guide. Layers underneath: :mod:`djir.transport` (frames and
+packets on a python-can bus) and :mod:`djir.transaction` (SEQ, pending table, timeouts).
+"""
+
+from ..transaction import RetryPolicy, TransactionStats
+from .gimbal import DEFAULT_READ_RETRY, DEFAULT_TIMEOUT, USER_PARAM_IDS, Gimbal
+from .results import (
+    AngleLimits,
+    Angles,
+    AutoTuneProgress,
+    CameraStatus,
+    FocusCalibrationResult,
+    FocusPosition,
+    Sample,
+    Source,
+    Stiffness,
+    Version,
+)
+from .state import GimbalState
+from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamStats
+from .subscriptions import PushSubscription
+from .sync import SyncFocusStream, SyncGimbal, SyncSpeedStream, SyncSubscription
+
+__all__ = [
+    "Gimbal",
+    "SyncGimbal",
+    "RetryPolicy",
+    "TransactionStats",
+    "DEFAULT_TIMEOUT",
+    "DEFAULT_READ_RETRY",
+    "USER_PARAM_IDS",
+    "Angles",
+    "AngleLimits",
+    "Stiffness",
+    "Version",
+    "CameraStatus",
+    "FocusPosition",
+    "FocusCalibrationResult",
+    "AutoTuneProgress",
+    "Sample",
+    "Source",
+    "GimbalState",
+    "SpeedStream",
+    "FocusStream",
+    "StreamStats",
+    "FAILSAFE_S",
+    "PushSubscription",
+    "SyncSpeedStream",
+    "SyncFocusStream",
+    "SyncSubscription",
+]
