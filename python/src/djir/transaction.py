@@ -70,6 +70,8 @@ class TransactionStats:
     replies: int = 0
     timeouts: int = 0
     retries: int = 0
+    #: Requests whose caller was cancelled before the reply came.
+    cancelled: int = 0
     #: Replies that came after their request had timed out.
     late_replies: int = 0
     #: A second reply for a SEQ already answered.
@@ -172,7 +174,18 @@ class Transactions:
             raise
         self.stats.requests += 1
         pending.timer = loop.call_later(timeout, self._expire, seq, pending, timeout)
+        fut.add_done_callback(lambda f: self._on_cancel(seq, pending) if f.cancelled() else None)
         return fut
+
+    def _on_cancel(self, seq: int, pending: _Pending) -> None:
+        """The caller gave up (cancelled): forget the request; a reply still on its way
+        is then counted as late, never handed to anyone."""
+        if self._pending.get(seq) is pending:
+            del self._pending[seq]
+            if pending.timer is not None:
+                pending.timer.cancel()
+            _remember(self._expired, seq)
+            self.stats.cancelled += 1
 
     async def request(self, cmd: Command, timeout: float, retry: RetryPolicy | None = None) -> Reply:
         """Send ``cmd`` and wait for its reply, resending on timeout per ``retry``."""

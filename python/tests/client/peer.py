@@ -50,6 +50,7 @@ def default_reply(cmd: Command) -> Reply | None:
 
 class ScriptedPeer:
     def __init__(self, channel: str, layout: ReplyLayout = ReplyLayout.LATEST) -> None:
+        self.channel = channel
         self.bus = can.Bus(interface="virtual", channel=channel)
         self.layout = layout
         self.received: list[tuple[Command, Packet]] = []
