@@ -134,6 +134,8 @@ def sim_emulator(settings: Settings) -> Iterator[Any]:
     """Run the emulator in this process on the ``--sim`` virtual channel."""
     try:
         emulator_mod: Any = importlib.import_module("djir.emulator")
+        if not hasattr(emulator_mod, "Emulator"):
+            emulator_mod = importlib.import_module("djir.emulator.emulator")
     except ImportError as exc:  # pragma: no cover - the emulator ships with the package
         raise AdapterError(f"--sim needs djir.emulator, which is not available: {exc}") from None
     bus = can.Bus(interface="virtual", channel=settings.sim_channel)

@@ -17,7 +17,9 @@ from ._exit import ExitCode
 from ._settings import Settings, global_options
 from .decode_cmd import decode_cmd
 from .frame_cmd import frame_group
+from .gimbal_cmds import COMMANDS
 from .sniff_cmd import sniff_cmd
+from .watch_cmd import watch_cmd
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100})
@@ -46,6 +48,9 @@ def cli(ctx: click.Context) -> None:
 cli.add_command(decode_cmd)
 cli.add_command(frame_group)
 cli.add_command(sniff_cmd)
+for _cmd in COMMANDS:
+    cli.add_command(_cmd)
+cli.add_command(watch_cmd)
 
 
 def main() -> None:
