@@ -8,9 +8,10 @@ gimbal silently drops.
 
 from __future__ import annotations
 
+import struct
 import zlib
 
-__all__ = ["CRC16_INIT", "CRC32_INIT", "crc16", "crc32"]
+__all__ = ["CRC16_INIT", "CRC32_INIT", "crc16", "crc16_header", "crc32"]
 
 #: Reflected start value of both CRCs (the document's init, bit-reversed).
 CRC16_INIT = 0x3AA3
@@ -30,12 +31,47 @@ def _make_crc16_table() -> tuple[int, ...]:
 _CRC16_TABLE = _make_crc16_table()
 
 
+def _make_crc16_table2() -> list[int]:
+    # Two bytes at a time: for a 16-bit register, feeding bytes b0, b1 depends only on
+    # x = crc ^ (b0 | b1 << 8), so one lookup in a 64 Ki-entry table replaces two steps.
+    t = _CRC16_TABLE
+    out = []
+    for x in range(0x10000):
+        lo = t[x & 0xFF]
+        out.append((lo >> 8) ^ t[((x >> 8) ^ lo) & 0xFF])
+    return out
+
+
+#: Built at import (about 6 ms).
+_CRC16_TABLE2 = _make_crc16_table2()
+_HEADER_WORDS = struct.Struct("<5H")
+
+
 def crc16(data: bytes | bytearray | memoryview, crc: int = CRC16_INIT) -> int:
-    """CRC16 (poly 0x8005 reflected, init 0xC55C, xorout 0) of ``data``."""
-    table = _CRC16_TABLE
-    for b in data:
-        crc = (crc >> 8) ^ table[(crc ^ b) & 0xFF]
+    """CRC16 (poly 0x8005 reflected, init 0xC55C, xorout 0) of ``data``.
+
+    Pure Python, so it is the reassembler's hot spot: it works two bytes per step.
+    """
+    n = len(data)
+    if n >= 2:
+        t2 = _CRC16_TABLE2
+        for w in struct.unpack_from(f"<{n >> 1}H", data):
+            crc = t2[crc ^ w]
+    if n & 1:
+        crc = (crc >> 8) ^ _CRC16_TABLE[(crc ^ data[n - 1]) & 0xFF]
     return crc
+
+
+def crc16_header(buf: bytes | bytearray | memoryview, offset: int = 0) -> int:
+    """CRC16 of the 10 header bytes at ``buf[offset:offset + 10]`` (no copy, 5 lookups)."""
+    t2 = _CRC16_TABLE2
+    words: tuple[int, int, int, int, int] = _HEADER_WORDS.unpack_from(buf, offset)
+    a, b, c, d, e = words
+    crc = t2[CRC16_INIT ^ a]
+    crc = t2[crc ^ b]
+    crc = t2[crc ^ c]
+    crc = t2[crc ^ d]
+    return t2[crc ^ e]
 
 
 def crc32(data: bytes | bytearray | memoryview, crc: int = CRC32_INIT) -> int:

@@ -12,7 +12,7 @@ import struct
 from dataclasses import dataclass
 
 from ..errors import FieldRangeError, FramingError
-from .crc import crc16, crc32
+from .crc import crc16, crc16_header, crc32
 
 __all__ = [
     "SOF",
@@ -99,6 +99,27 @@ class Packet:
         return encode_packet(self)
 
 
+_new = object.__new__
+_set = object.__setattr__
+
+
+def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: int, reserved: bytes) -> Packet:
+    """Build a :class:`Packet` from fields just parsed out of checked bytes.
+
+    Every field is in range by construction (one byte, two bytes, the 6 version bits,
+    1..1007 data bytes), so the validation of ``__post_init__`` is skipped: this is the
+    reassembler's hot path.
+    """
+    p: Packet = _new(Packet)
+    _set(p, "data", data)
+    _set(p, "seq", seq)
+    _set(p, "cmd_type", cmd_type)
+    _set(p, "enc", enc)
+    _set(p, "version", version)
+    _set(p, "reserved", reserved)
+    return p
+
+
 def _check(name: str, value: int, lo: int, hi: int) -> None:
     if not isinstance(value, int) or isinstance(value, bool) or not lo <= value <= hi:
         raise FieldRangeError(name, value, f"integer {lo}..{hi}")
@@ -134,7 +155,7 @@ def decode_packet(raw: bytes | bytearray | memoryview, max_len: int = MAX_PACKET
     if length != len(raw):
         raise FramingError(f"length field says {length} bytes, got {len(raw)}")
     got16 = int.from_bytes(raw[10:12], "little")
-    want16 = crc16(raw[:10])
+    want16 = crc16_header(raw)
     if got16 != want16:
         raise FramingError(f"CRC16 0x{got16:04x} does not match header (0x{want16:04x})")
     got32 = int.from_bytes(raw[-4:], "little")

@@ -19,8 +19,8 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from ..errors import FieldRangeError
-from .crc import crc16, crc32
-from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet
+from .crc import crc16_header, crc32
+from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet, packet_from_wire
 
 __all__ = ["StreamError", "StreamStats", "Reassembler"]
 
@@ -58,7 +58,7 @@ class StreamStats:
 class Reassembler:
     """Feed it bytes; it returns packets and :class:`StreamError` events in stream order."""
 
-    __slots__ = ("_buf", "_header_ok", "_skip_run", "max_len", "stats")
+    __slots__ = ("_buf", "_header_ok", "_need", "_skip_run", "max_len", "stats")
 
     def __init__(self, max_len: int = MAX_PACKET_LEN) -> None:
         if not MIN_PACKET_LEN <= max_len <= MAX_PACKET_LEN:
@@ -70,6 +70,9 @@ class Reassembler:
         # The candidate at the start of _buf already passed its CRC16 (saves redoing it
         # while the rest of a long packet trickles in, 8 bytes per CAN frame).
         self._header_ok = False
+        # Bytes the buffered candidate needs before the next decision (0 while hunting):
+        # feeds that cannot reach it only append, which is most CAN frames of a packet.
+        self._need = 0
 
     @property
     def buffered(self) -> int:
@@ -80,11 +83,14 @@ class Reassembler:
         """Consume ``data``; return what it completed."""
         buf = self._buf
         buf += data
+        if len(buf) < self._need:
+            return []
         out: list[Packet | StreamError] = []
         n = len(buf)
         i = 0
         stats = self.stats
         max_len = self.max_len
+        need = 0
         while i < n:
             if buf[i] != SOF:
                 j = buf.find(_SOF_BYTES, i)
@@ -99,6 +105,7 @@ class Reassembler:
                 stats.skipped_bytes += self._skip_run
                 self._skip_run = 0
             if n - i < 3:
+                need = 3
                 break
             length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
             if length < MIN_PACKET_LEN or length > max_len:
@@ -108,14 +115,16 @@ class Reassembler:
                 continue
             if not self._header_ok:
                 if n - i < HEADER_LEN:
+                    need = HEADER_LEN
                     break
-                if crc16(buf[i : i + 10]) != buf[i + 10] | (buf[i + 11] << 8):
+                if crc16_header(buf, i) != buf[i + 10] | (buf[i + 11] << 8):
                     stats.bad_crc16 += 1
                     out.append(StreamError("bad_crc16"))
                     i += 1
                     continue
             if n - i < length:
                 self._header_ok = True
+                need = length
                 break
             self._header_ok = False
             end = i + length
@@ -126,19 +135,20 @@ class Reassembler:
                 continue
             verlen = buf[i + 1] | (buf[i + 2] << 8)
             out.append(
-                Packet(
-                    data=bytes(buf[i + HEADER_LEN : end - 4]),
-                    seq=buf[i + 8] | (buf[i + 9] << 8),
-                    cmd_type=buf[i + 3],
-                    enc=buf[i + 4],
-                    version=verlen >> 10,
-                    reserved=bytes(buf[i + 5 : i + 8]),
+                packet_from_wire(
+                    bytes(buf[i + HEADER_LEN : end - 4]),
+                    buf[i + 8] | (buf[i + 9] << 8),
+                    buf[i + 3],
+                    buf[i + 4],
+                    verlen >> 10,
+                    bytes(buf[i + 5 : i + 8]),
                 )
             )
             stats.packets += 1
             i = end
         if i:
             del buf[:i]
+        self._need = need
         return out
 
     def flush(self) -> list[Packet | StreamError]:
@@ -149,6 +159,7 @@ class Reassembler:
             out.append(StreamError("truncated", len(self._buf)))
             del self._buf[0]
             self._header_ok = False
+            self._need = 0
             out += self.feed(b"")
         if self._skip_run:
             out.append(StreamError("skipped", self._skip_run))
@@ -161,3 +172,4 @@ class Reassembler:
         self._buf.clear()
         self._skip_run = 0
         self._header_ok = False
+        self._need = 0

@@ -139,21 +139,34 @@ def check_bool(field: str, value: object) -> bool:
     return value
 
 
+def _tenths_range(lo: int, hi: int, unit: str) -> str:
+    return f"{lo / 10:.1f}..{hi / 10:.1f} {unit}"
+
+
+def round_half_away(x: float) -> int:
+    """Round to the nearest integer, halves away from zero (C's ``lround``; Python's
+    ``round`` goes to even, which would make the two implementations disagree on halves)."""
+    r = math.floor(abs(x) + 0.5)
+    return r if x >= 0 else -r
+
+
 def to_tenths(field: str, value: object, lo: int, hi: int, unit: str) -> int:
     """Real value (degrees, seconds, ...) to the wire's 0.1 units, range-checked.
 
-    ``lo``/``hi`` are in tenths. Values are rounded to the nearest 0.1.
+    ``lo``/``hi`` are in tenths. Values are rounded to the nearest 0.1 (halves away from
+    zero). This runs for every field of every decoded message, so the common path is lean.
     """
-    allowed = f"{lo / 10:.1f}..{hi / 10:.1f} {unit}"
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise FieldRangeError(field, value, f"a number, {allowed}")
-    # Check the magnitude before scaling: value * 10 overflows to inf (and round() then
-    # raises OverflowError) for huge floats; anything that far out is out of range anyway.
-    if not math.isfinite(value) or abs(value) > (abs(lo) + abs(hi)) / 10 + 1:
-        raise FieldRangeError(field, value, allowed)
-    raw = round(value * 10)
+    t = type(value)
+    if t is not float and t is not int:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise FieldRangeError(field, value, f"a number, {_tenths_range(lo, hi, unit)}")
+    # Compare before scaling: NaN fails every comparison, and a huge float would overflow
+    # to inf when multiplied (round() would then raise OverflowError, not a range error).
+    if not (lo - 1) / 10 <= value <= (hi + 1) / 10:  # type: ignore[operator]
+        raise FieldRangeError(field, value, _tenths_range(lo, hi, unit))
+    raw = round_half_away(value * 10)  # type: ignore[operator]
     if not lo <= raw <= hi:
-        raise FieldRangeError(field, value, allowed)
+        raise FieldRangeError(field, value, _tenths_range(lo, hi, unit))
     return raw
 
 
@@ -164,7 +177,7 @@ def tenths(field: str, obj: object, lo: int, hi: int, unit: str) -> None:
 
 def raw_tenths(value: float) -> int:
     """Wire units of an already-validated tenths field."""
-    return round(value * 10)
+    return round_half_away(value * 10)
 
 
 def need_len(name: str, data: bytes, *lengths: int) -> None:
@@ -231,8 +244,15 @@ def to_json(value: Any) -> Any:
 
 def enum_field(obj: object, field: str, cls: type[E]) -> None:
     """Validate/coerce enum attribute ``field`` of message ``obj`` in place."""
+    value = getattr(obj, field)
+    if type(value) is int:
+        # Fast path (every decoded message): a known value, looked up without Enum.__call__.
+        member = cls._value2member_map_.get(value)
+        if member is not None:
+            set_field(obj, field, member)
+            return
     allow = bool(getattr(obj, "ALLOW_UNKNOWN", False))
-    set_field(obj, field, _from_json_name(cls, field, getattr(obj, field), allow))
+    set_field(obj, field, _from_json_name(cls, field, value, allow))
 
 
 class Command(Message):

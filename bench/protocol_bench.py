@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""Protocol benchmark: stream-decode throughput and encode rate of the pure-Python layers.
+
+Prints MB/s for reassembly alone (framing, CRC16, CRC32) and for the full decode path
+(reassembly plus typed message decoding) on a mixed stream of realistic packets, fed in
+CAN-frame-sized chunks (8 bytes, as a bus delivers them) and in 64 KiB chunks; and packets
+encoded per second (typed command to framed bytes). Target: >= 3 MB/s decode (a saturated
+1 Mbit/s bus carries about 60 kB/s of packet bytes), aim 10.
+
+Usage: ``bench/protocol_bench.py [--seconds S]`` (each figure is the best of 3 runs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+import time
+from collections.abc import Callable
+
+from djir.protocol import (
+    AnglesReply,
+    AngleType,
+    GetAngles,
+    JoystickControl,
+    Packet,
+    ParameterPush,
+    PositionControl,
+    Reassembler,
+    ReplyLayout,
+    ReturnCode,
+    SpeedControl,
+    StatusReply,
+    command_packet,
+    decode,
+    reply_packet,
+    segment,
+)
+
+
+def realistic_stream(total: int = 1 << 20, seed: int = 1) -> bytes:
+    """Roughly what a control loop's bus carries: speed commands, angle polls and their
+    replies, status replies, joystick input, the odd parameter push, a little noise."""
+    rng = random.Random(seed)
+    out = bytearray()
+    seq = 3
+    while len(out) < total:
+        seq = seq + 1 if seq < 0xFFFD else 3
+        r = rng.random()
+        if r < 0.30:
+            p = command_packet(SpeedControl(rng.randint(-3600, 3600) / 10, 0.0, rng.randint(-3600, 3600) / 10), seq)
+        elif r < 0.50:
+            p = command_packet(GetAngles(), seq)
+        elif r < 0.70:
+            reply = AnglesReply(ReturnCode.SUCCESS, AngleType.ATTITUDE, rng.randint(-1800, 1800) / 10, 0.5, -12.3)
+            p = reply_packet(0x0E, 0x02, reply, seq, rng.choice([ReplyLayout.LATEST, ReplyLayout.LEGACY]))
+        elif r < 0.80:
+            p = reply_packet(0x0E, 0x01, StatusReply(), seq)
+        elif r < 0.90:
+            p = command_packet(JoystickControl(pitch_speed=rng.randint(-15000, 15000)), seq)
+        elif r < 0.97:
+            p = command_packet(PositionControl(yaw=rng.randint(-1800, 1800) / 10, time_for_action=1.0), seq)
+        else:
+            p = command_packet(ParameterPush(yaw=1.0, pitch=-2.0), seq, 0x00)
+        out += p.encode()
+        if rng.random() < 0.02:
+            out += rng.randbytes(rng.randint(1, 8))  # line noise between packets
+    return bytes(out)
+
+
+def best_of(n: int, fn: Callable[[], float]) -> float:
+    return min(fn() for _ in range(n))
+
+
+def bench_reassembly(stream: bytes, chunk: int, full_decode: bool) -> tuple[float, int]:
+    chunks = [stream[i : i + chunk] for i in range(0, len(stream), chunk)]
+    count = 0
+
+    def run() -> float:
+        nonlocal count
+        reasm = Reassembler()
+        count = 0
+        t0 = time.perf_counter()
+        for c in chunks:
+            for ev in reasm.feed(c):
+                if isinstance(ev, Packet):
+                    count += 1
+                    if full_decode:
+                        decode(ev, (0x0E, 0x02) if ev.is_reply else None)
+        reasm.flush()
+        return time.perf_counter() - t0
+
+    elapsed = best_of(3, run)
+    return len(stream) / elapsed / 1e6, count
+
+
+def bench_encode(n: int = 50_000) -> float:
+    cmds = [SpeedControl(10.0 + i % 7, 0.0, -5.0) for i in range(64)]
+
+    def run() -> float:
+        t0 = time.perf_counter()
+        for i in range(n):
+            command_packet(cmds[i & 63], (i % 0xFFFB) + 3).encode()
+        return time.perf_counter() - t0
+
+    return n / best_of(3, run)
+
+
+def bench_encode_construct(n: int = 50_000) -> float:
+    """Including validation of the typed command (what a control loop pays per packet)."""
+
+    def run() -> float:
+        t0 = time.perf_counter()
+        for i in range(n):
+            command_packet(SpeedControl((i % 3600) / 10, 0.0, -5.0), (i % 0xFFFB) + 3).encode()
+        return time.perf_counter() - t0
+
+    return n / best_of(3, run)
+
+
+def bench_segment(stream_packets: list[bytes]) -> float:
+    def run() -> float:
+        t0 = time.perf_counter()
+        for p in stream_packets:
+            segment(p)
+        return time.perf_counter() - t0
+
+    return sum(map(len, stream_packets)) / best_of(3, run) / 1e6
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=int, default=1 << 20, help="stream size in bytes (default 1 MiB)")
+    args = parser.parse_args()
+    stream = realistic_stream(args.size)
+    print(f"protocol: mixed stream of {len(stream)} bytes")
+    for chunk, label in ((8, "8-byte CAN frames"), (65536, "64 KiB chunks")):
+        mbs, count = bench_reassembly(stream, chunk, full_decode=False)
+        print(f"  reassembly (framing + CRCs), {label:17}: {mbs:6.2f} MB/s  ({count} packets)")
+        mbs, _ = bench_reassembly(stream, chunk, full_decode=True)
+        print(f"  full decode (+ typed messages), {label:13}: {mbs:6.2f} MB/s")
+    print(f"  encode, prebuilt command -> packet bytes      : {bench_encode():9.0f} packets/s")
+    print(f"  encode, construct + validate + frame          : {bench_encode_construct():9.0f} packets/s")
+
+
+if __name__ == "__main__":
+    main()
