@@ -18,6 +18,7 @@ from ._settings import Settings, global_options
 from .decode_cmd import decode_cmd
 from .frame_cmd import frame_group
 from .gimbal_cmds import COMMANDS
+from .sim_cmd import sim_cmd
 from .sniff_cmd import sniff_cmd
 from .watch_cmd import watch_cmd
 
@@ -51,6 +52,7 @@ cli.add_command(sniff_cmd)
 for _cmd in COMMANDS:
     cli.add_command(_cmd)
 cli.add_command(watch_cmd)
+cli.add_command(sim_cmd)
 
 
 def main() -> None:

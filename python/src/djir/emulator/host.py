@@ -79,10 +79,12 @@ class HostLink:
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 raise HostTimeout(f"no reply with seq {seq:#06x} within {timeout:g} s")
-            self.poll(min(remaining, 0.05))
+            self.poll(remaining, until_packet=True)
 
-    def poll(self, timeout: float = 0.0) -> int:
-        """Read frames for up to ``timeout`` seconds (at least one recv); return packets seen."""
+    def poll(self, timeout: float = 0.0, *, until_packet: bool = False) -> int:
+        """Read frames for up to ``timeout`` seconds (at least one recv); return packets seen.
+
+        With ``until_packet`` it returns as soon as a frame completes a packet."""
         deadline = time.monotonic() + timeout
         n = 0
         while True:
@@ -101,7 +103,7 @@ class HostLink:
                     self.raw_replies.append(d)
                 self.inbox.append(d)
                 n += 1
-            if time.monotonic() >= deadline:
+            if (until_packet and n) or time.monotonic() >= deadline:
                 return n
 
     def pushes(self, kind: type[Push] | None = None) -> list[Push]:

@@ -1,0 +1,225 @@
+"""``djir sim``: run the virtual gimbal in the foreground.
+
+With ``--pty`` it sits behind a pseudo-terminal speaking slcan (a CANable-style adapter):
+the terminal's path is the first line of stdout, so scripts can do
+``path=$(djir sim --pty | head -1)``-style plumbing, and any slcan host can connect. With
+``--interface``/``--channel`` it joins a python-can bus instead (SocketCAN, an adapter, a
+``virtual`` channel). Then it logs, one line each, what it received and what it did. Ctrl-C
+or SIGTERM stops it cleanly, with exit code 0.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+import threading
+import time
+from types import FrameType
+from typing import Any
+
+import can
+import click
+
+from ..emulator import Emulator, EmulatorConfig, Faults, SlcanPtyBus
+from ..errors import FieldRangeError
+from ._bus import open_bus
+from ._exit import AdapterError, UsageFailure
+from ._settings import BusConfig, Settings
+
+__all__ = ["sim_cmd"]
+
+_FRACTION = click.FloatRange(0.0, 1.0)
+
+
+def _handle(value: str | None) -> tuple[float, float, float] | None:
+    if value is None:
+        return None
+    parts = value.split(",")
+    try:
+        nums = [float(p) for p in parts]
+    except ValueError:
+        nums = []
+    if len(nums) != 3:
+        raise UsageFailure(f"--handle {value!r}: expected YAW,ROLL,PITCH in degrees, e.g. 30,0,-10")
+    return (nums[0], nums[1], nums[2])
+
+
+class _Log:
+    """Timestamped lines on stdout, safe from several threads, quiet once stdout is gone."""
+
+    def __init__(self, quiet: bool) -> None:
+        self._lock = threading.Lock()
+        self._t0 = time.monotonic()
+        self._quiet = quiet
+        self._broken = False
+
+    def __call__(self, line: str) -> None:
+        if self._quiet or self._broken:
+            return
+        stamp = time.monotonic() - self._t0
+        with self._lock:
+            try:
+                sys.stdout.write(f"[{stamp:9.3f}] {line}\n")
+                sys.stdout.flush()
+            except (BrokenPipeError, OSError, ValueError):
+                self._broken = True
+
+
+@click.command("sim")
+@click.option("--pty", "use_pty", is_flag=True, help="Open an slcan pseudo-terminal; its path is stdout's first line.")
+@click.option("-i", "--interface", help="python-can interface to join instead (socketcan, slcan, pcan, virtual, ...).")
+@click.option("-c", "--channel", help="python-can channel (can0, /dev/ttyACM0, a virtual channel name, ...).")
+@click.option("--bitrate", type=click.IntRange(1), default=None, help="Bit rate for adapters that set it [1000000].")
+@click.option(
+    "--layout", type=click.Choice(["latest", "legacy"]), default="latest", show_default=True, help="Reply layout."
+)
+@click.option(
+    "--push-rate",
+    type=click.FloatRange(0.0, 1000.0, min_open=True),
+    default=1.0,
+    show_default=True,
+    help="0E/08 pushes per second once enabled.",
+)
+@click.option(
+    "--noise", type=click.FloatRange(0.0, 10.0), default=0.0, show_default=True, help="Angle noise (degrees, 1 sigma)."
+)
+@click.option("--drop", type=_FRACTION, default=0.0, help="Fraction of replies dropped.")
+@click.option("--corrupt", type=_FRACTION, default=0.0, help="Fraction of replies with a flipped bit (bad CRC).")
+@click.option("--duplicate", type=_FRACTION, default=0.0, help="Fraction of replies sent twice.")
+@click.option("--delay", type=_FRACTION, default=0.0, help="Fraction of replies delayed by --delay-s.")
+@click.option("--delay-s", type=click.FloatRange(0.0, 60.0), default=0.05, show_default=True, help="Reply delay.")
+@click.option("--reorder", type=_FRACTION, default=0.0, help="Fraction of replies sent after the next one.")
+@click.option("--seed", type=click.IntRange(0), default=0, show_default=True, help="Seed for faults and noise.")
+@click.option(
+    "--heartbeat-rate", type=click.FloatRange(0.0, 20000.0), default=0.0, help="Background frames/s on 0x426."
+)
+@click.option(
+    "--focus-wheel-rate", type=click.FloatRange(0.0, 20000.0), default=0.0, help="Background frames/s on 0x530."
+)
+@click.option("--handle", "handle", metavar="YAW,ROLL,PITCH", help="Handle orientation in degrees (joint != attitude).")
+@click.option("--no-camera", is_flag=True, help="No camera connected: camera commands fail with 0x02.")
+@click.option("--duration", type=click.FloatRange(0.0, min_open=True), help="Stop after this many seconds.")
+@click.option("-q", "--quiet", is_flag=True, help="Print only the pseudo-terminal path (with --pty), no log.")
+@click.pass_context
+def sim_cmd(
+    ctx: click.Context,
+    use_pty: bool,
+    interface: str | None,
+    channel: str | None,
+    bitrate: int | None,
+    layout: str,
+    push_rate: float,
+    noise: float,
+    drop: float,
+    corrupt: float,
+    duplicate: float,
+    delay: float,
+    delay_s: float,
+    reorder: float,
+    seed: int,
+    heartbeat_rate: float,
+    focus_wheel_rate: float,
+    handle: str | None,
+    no_camera: bool,
+    duration: float | None,
+    quiet: bool,
+) -> None:
+    """Run a virtual DJI RS gimbal in the foreground until Ctrl-C (or SIGTERM).
+
+    \b
+    Examples:
+      djir sim --pty                      # then: can.Bus(interface="slcan", channel=<path>)
+      djir sim -i socketcan -c vcan0 --push-rate 10
+      djir sim --pty --layout legacy --drop 0.1 --seed 7
+    """
+    settings = ctx.find_object(Settings)
+    if interface is None and channel is None and not use_pty and settings is not None and settings.interface:
+        interface, channel = settings.interface, settings.channel
+        bitrate = bitrate or settings.bitrate
+    if use_pty and (interface or channel):
+        raise UsageFailure("choose one: --pty (an slcan pseudo-terminal) or --interface/--channel (a python-can bus)")
+    if not use_pty and not interface:
+        raise UsageFailure(
+            "nothing to join: pass --pty for an slcan pseudo-terminal, "
+            "or --interface and --channel for a python-can bus"
+        )
+    handle_angles = _handle(handle)
+    try:
+        config = EmulatorConfig(
+            layout=layout,
+            push_rate_hz=push_rate,
+            noise_deg=noise,
+            heartbeat_hz=heartbeat_rate,
+            focus_wheel_hz=focus_wheel_rate,
+            camera_connected=not no_camera,
+            seed=seed,
+            faults=Faults(
+                drop=drop,
+                corrupt=corrupt,
+                duplicate=duplicate,
+                delay=delay,
+                delay_s=delay_s,
+                reorder=reorder,
+                seed=seed,
+            ),
+        )
+    except FieldRangeError as exc:
+        raise UsageFailure(str(exc)) from None
+
+    log = _Log(quiet)
+    bus: can.BusABC
+    if use_pty:
+        try:
+            bus = SlcanPtyBus()
+        except OSError as exc:
+            raise AdapterError(f"cannot open a pseudo-terminal: {exc}") from None
+        assert isinstance(bus, SlcanPtyBus)
+        bus.add_listener(log)
+        sys.stdout.write(bus.pty_path + "\n")
+        sys.stdout.flush()
+        where = f"slcan pseudo-terminal {bus.pty_path}"
+    else:
+        assert interface is not None
+        bus = open_bus(BusConfig(interface=interface, channel=channel, bitrate=bitrate or 1_000_000))
+        where = f"{interface} channel {channel}"
+
+    emu = Emulator(bus, config, own_bus=True)
+    emu.add_listener(log)
+    stop = threading.Event()
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        stop.set()
+
+    previous: dict[signal.Signals, Any] = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        previous[sig] = signal.signal(sig, on_signal)
+    try:
+        emu.start()
+        if handle_angles is not None:
+            emu.set_handle(*handle_angles)
+        faults = config.faults
+        fault_text = (
+            ", faults "
+            + " ".join(f"{n}={getattr(faults, n):g}" for n in ("drop", "corrupt", "duplicate", "delay", "reorder"))
+            if faults.any
+            else ""
+        )
+        log(
+            f"virtual DJI RS gimbal on {where}: layout {layout}, push {push_rate:g} Hz{fault_text}; "
+            "listening on 0x223, answering on 0x222. Ctrl-C stops."
+        )
+        deadline = None if duration is None else time.monotonic() + duration
+        while not stop.is_set():
+            wait = 0.5 if deadline is None else min(0.5, deadline - time.monotonic())
+            if wait <= 0:
+                break
+            stop.wait(wait)
+    finally:
+        emu.stop()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    s = emu.stats
+    log(
+        f"stopped: {s.packets_received} packets received, {s.replies_sent} replies, {s.pushes_sent} pushes, "
+        f"{s.bad_crc} bad CRC dropped"
+    )
