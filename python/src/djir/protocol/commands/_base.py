@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, ClassVar, TypeVar
 
 from ...errors import DecodeError, FieldRangeError
@@ -118,8 +118,8 @@ def _from_json_name(cls: type[E], field: str, value: object, allow_unknown: bool
 # --- field helpers, used by __post_init__ of every message ----------------------------
 
 
-def set_field(obj: object, name: str, value: object) -> None:
-    object.__setattr__(obj, name, value)
+#: Set an attribute of a frozen dataclass (in ``__post_init__``, while validating).
+set_field: Callable[[object, str, object], None] = object.__setattr__
 
 
 def check_int(field: str, value: object, lo: int, hi: int, unit: str = "") -> int:
@@ -171,8 +171,19 @@ def to_tenths(field: str, value: object, lo: int, hi: int, unit: str) -> int:
 
 
 def tenths(field: str, obj: object, lo: int, hi: int, unit: str) -> None:
-    """Validate and quantise attribute ``field`` of ``obj`` in place."""
-    set_field(obj, field, to_tenths(field, getattr(obj, field), lo, hi, unit) / 10)
+    """Validate and quantise attribute ``field`` of ``obj`` in place (same rules as
+    :func:`to_tenths`, inlined for plain numbers because every decoded angle comes here)."""
+    value = getattr(obj, field)
+    t = type(value)
+    if t is float or t is int:
+        scaled = value * 10
+        # round_half_away(scaled) lies in lo..hi exactly when lo - 0.5 < scaled < hi + 0.5;
+        # NaN and the inf of an overflowing float fail the test.
+        if lo - 0.5 < scaled < hi + 0.5:
+            raw = int(scaled + 0.5) if scaled >= 0 else -int(0.5 - scaled)
+            set_field(obj, field, raw / 10)
+            return
+    set_field(obj, field, to_tenths(field, value, lo, hi, unit) / 10)
 
 
 def raw_tenths(value: float) -> int:
