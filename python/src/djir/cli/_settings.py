@@ -58,6 +58,10 @@ class BusConfig:
             out["channel"] = self.channel
         if self.bitrate is not None and self.interface != "virtual":
             out["bitrate"] = self.bitrate
+        if self.interface == "slcan" and str(self.channel).startswith("/dev/pts/"):
+            # python-can waits 2 s after opening a serial port for boards that reset on open
+            # (Arduino-style); a pseudo-terminal (the emulator's, `djir sim --pty`) never does.
+            out.setdefault("sleep_after_open", 0.0)
         return out
 
     def describe(self) -> str:
