@@ -42,8 +42,12 @@ def open_bus(interface: str, channel: object, bitrate: int | None = 1_000_000, *
     """
     if not isinstance(interface, str) or not interface:
         raise FieldRangeError("interface", interface, "a python-can interface name, e.g. 'socketcan', 'slcan'")
-    if bitrate is not None:
+    if bitrate is not None and interface != "virtual":
         kwargs["bitrate"] = bitrate
+    if interface == "slcan" and str(channel).startswith("/dev/pts/"):
+        # python-can waits 2 s after opening a serial port, for boards that reset on open
+        # (Arduino-style); a pseudo-terminal (the emulator's, ``djir sim --pty``) never does.
+        kwargs.setdefault("sleep_after_open", 0.0)
     try:
         return can.Bus(interface=interface, channel=channel, **kwargs)  # type: ignore[arg-type]
     except Exception as exc:
