@@ -91,8 +91,8 @@ class Emulator:
         self._reorder_timer: TimerHandle | None = None
         self._held: list[bytes] = []
         self._delayed: set[TimerHandle] = set()
-        self._bg_last = 0.0
-        self._bg_acc = {HEARTBEAT_ID: 0.0, FOCUS_WHEEL_ID: 0.0}
+        self._push_origin = 0.0
+        self._push_k = 1
         self._listeners: list[Callable[[str], None]] = []
         self.error: BaseException | None = None
         """The last exception the receive thread met (the bus went away, ...), if any."""
@@ -117,7 +117,6 @@ class Emulator:
             self._running = True
             self._stopping.clear()
             self._model.update(self._clock.now())
-            self._bg_last = self._clock.now()
         if self._own_clock:
             self._clock.start()
         if isinstance(self._clock, VirtualClock):
@@ -433,6 +432,8 @@ class Emulator:
             self._schedule_model_timer()
 
     def _schedule_push(self, *, restart: bool) -> None:
+        """Pushes fire at ``origin + k / rate`` (k = 1, 2, ...): no drift, whatever the
+        clock's step. Re-enabling while enabled keeps the schedule."""
         with self._lock:
             if not self._running:
                 return
@@ -442,10 +443,14 @@ class Emulator:
                     self._push_timer.cancel()
                     self._push_timer = None
             if enabled and self._push_timer is None:
-                period = 1.0 / self._config.push_rate_hz
-                self._push_timer = self._clock.call_later(period, lambda: self._on_push(self._clock.now() + period))
+                self._push_origin = self._clock.now()
+                self._push_k = 1
+                self._push_timer = self._clock.call_at(self._push_time(), self._on_push)
 
-    def _on_push(self, next_at: float) -> None:
+    def _push_time(self) -> float:
+        return self._push_origin + self._push_k / self._config.push_rate_hz
+
+    def _on_push(self) -> None:
         with self._lock:
             self._push_timer = None
             if not self._running or not self._model.push_enabled:
@@ -454,10 +459,12 @@ class Emulator:
             push = self._model.parameter_push()
             self._send_push(push)
             self._bump("pushes_sent")
-            period = 1.0 / self._config.push_rate_hz
-            # Keep the phase (no drift), but never schedule into the past.
-            when = max(next_at, self._clock.now())
-            self._push_timer = self._clock.call_at(when, lambda: self._on_push(when + period))
+            self._push_k += 1
+            # A real-time clock that fell behind skips pushes rather than bursting them.
+            now = self._clock.now()
+            while self._push_time() < now:
+                self._push_k += 1
+            self._push_timer = self._clock.call_at(self._push_time(), self._on_push)
 
     def _schedule_autotune(self) -> None:
         if self._autotune_timer is not None:
@@ -489,45 +496,49 @@ class Emulator:
         self._bump("autotune_pushes")
 
     def _restart_background(self) -> None:
+        """Background frames: by ``t`` seconds after (re)start, ``floor(rate * t)`` frames of
+        each ID have been sent, in ticks of 10 ms (exact counts, no drift)."""
         with self._lock:
             if self._background_timer is not None:
                 self._background_timer.cancel()
                 self._background_timer = None
             if not self._running:
                 return
+            self._bg_origin = self._clock.now()
+            self._bg_k = 0
+            self._bg_sent = {HEARTBEAT_ID: 0, FOCUS_WHEEL_ID: 0}
             if self._config.heartbeat_hz or self._config.focus_wheel_hz:
-                self._bg_last = self._clock.now()
-                self._background_timer = self._clock.call_later(_BACKGROUND_TICK_S, self._on_background)
+                self._schedule_background()
+
+    def _schedule_background(self) -> None:
+        self._bg_k += 1
+        when = self._bg_origin + self._bg_k * _BACKGROUND_TICK_S
+        self._background_timer = self._clock.call_at(when, self._on_background)
 
     def _on_background(self) -> None:
         with self._lock:
             self._background_timer = None
             if not self._running:
                 return
-            now = self._clock.now()
-            dt = now - self._bg_last
-            self._bg_last = now
+            elapsed = self._clock.now() - self._bg_origin
             frames: list[can.Message] = []
             for can_id, rate in (
                 (HEARTBEAT_ID, self._config.heartbeat_hz),
                 (FOCUS_WHEEL_ID, self._config.focus_wheel_hz),
             ):
-                acc = self._bg_acc[can_id] + rate * dt
-                n = int(acc)
-                self._bg_acc[can_id] = acc - n
-                for _ in range(n):
+                due = int(rate * elapsed + 1e-9) - self._bg_sent[can_id]
+                self._bg_sent[can_id] += max(0, due)
+                for _ in range(due):
                     data = self._bg_rng.getrandbits(64).to_bytes(8, "little")
                     frames.append(can.Message(arbitration_id=can_id, is_extended_id=False, data=data))
-            if self._config.heartbeat_hz or self._config.focus_wheel_hz:
-                self._background_timer = self._clock.call_later(_BACKGROUND_TICK_S, self._on_background)
+            self._schedule_background()
         sent = 0
         with self._send_lock:
             for msg in frames:
                 if self._send_frame(msg):
                     sent += 1
         if sent:
-            with self._lock:
-                self._bump("background_frames", sent)
+            self._bump("background_frames", sent)
 
     # --- sending ----------------------------------------------------------------------
 
