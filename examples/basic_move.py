@@ -14,18 +14,14 @@ from djir import Gimbal
 
 
 async def run(interface: str, channel: str, duration: float = 1.0) -> None:
-    async with Gimbal.connect(
-        interface=interface, channel=channel, bitrate=1_000_000
-    ) as g:
+    async with Gimbal.connect(interface=interface, channel=channel, bitrate=1_000_000) as g:
         layout = g.reply_layout.value if g.reply_layout else "unknown"
         print(f"gimbal firmware {g.version}, reply layout {layout}")
 
         # Absolute move of two axes (roll untouched), and wait until it is done.
         await g.move_to(yaw=30.0, pitch=-10.0, duration=duration, wait=True)
         attitude = await g.get_attitude()
-        print(
-            f"attitude: yaw {attitude.yaw:.1f} roll {attitude.roll:.1f} pitch {attitude.pitch:.1f}"
-        )
+        print(f"attitude: yaw {attitude.yaw:.1f} roll {attitude.roll:.1f} pitch {attitude.pitch:.1f}")
 
         # Relative move: 15 degrees more yaw.
         await g.move_by(yaw=15.0, duration=duration, wait=True)
@@ -35,9 +31,7 @@ async def run(interface: str, channel: str, duration: float = 1.0) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument(
         "--interface",
         default="socketcan",

@@ -18,9 +18,7 @@ from djir import Gimbal
 from djir.protocol import ParameterPush
 
 
-async def run(
-    interface: str, channel: str, count: int = 10, out: TextIO = sys.stdout
-) -> None:
+async def run(interface: str, channel: str, count: int = 10, out: TextIO = sys.stdout) -> None:
     async with Gimbal.connect(interface=interface, channel=channel) as g:
         seen = {"pushes": 0}
 
@@ -50,9 +48,7 @@ async def run(
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--interface", default="socketcan")
     p.add_argument("--channel", default="can0")
     p.add_argument("--count", type=int, default=10, help="pushes to log")

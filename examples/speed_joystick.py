@@ -19,14 +19,10 @@ from djir import Gimbal
 
 def stick(t: float) -> tuple[float, float]:
     """The "joystick": yaw and pitch speeds in degrees/s at time t."""
-    return 30.0 * math.sin(2 * math.pi * 0.25 * t), 5.0 * math.cos(
-        2 * math.pi * 0.25 * t
-    )
+    return 30.0 * math.sin(2 * math.pi * 0.25 * t), 5.0 * math.cos(2 * math.pi * 0.25 * t)
 
 
-async def run(
-    interface: str, channel: str, seconds: float = 5.0, rate_hz: float = 50.0
-) -> None:
+async def run(interface: str, channel: str, seconds: float = 5.0, rate_hz: float = 50.0) -> None:
     async with Gimbal.connect(interface=interface, channel=channel) as g:
         loop = asyncio.get_running_loop()
         t0 = loop.time()
@@ -36,22 +32,16 @@ async def run(
                 stream.set(yaw=yaw, pitch=pitch)
                 await asyncio.sleep(0.02)
         # Leaving the block sent zero speed and released control, both acknowledged.
-        print(
-            f"sent {stream.stats.sent} speed commands, {stream.stats.acknowledged} acknowledged"
-        )
+        print(f"sent {stream.stats.sent} speed commands, {stream.stats.acknowledged} acknowledged")
         print(f"final attitude: {await g.get_attitude()}")
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--interface", default="socketcan")
     p.add_argument("--channel", default="can0")
     p.add_argument("--seconds", type=float, default=5.0)
-    p.add_argument(
-        "--rate", type=float, default=50.0, help="refresh rate in Hz (8..200)"
-    )
+    p.add_argument("--rate", type=float, default=50.0, help="refresh rate in Hz (8..200)")
     args = p.parse_args(argv)
     try:
         asyncio.run(run(args.interface, args.channel, args.seconds, args.rate))

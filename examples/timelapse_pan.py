@@ -33,18 +33,14 @@ def run(
             g.move_to(yaw=yaw, duration=move_time, wait=True)
             g.shutter()
             frames += 1
-            print(
-                f"frame {frames}: yaw {yaw:.1f} (gimbal reports {g.get_attitude().yaw:.1f})"
-            )
+            print(f"frame {frames}: yaw {yaw:.1f} (gimbal reports {g.get_attitude().yaw:.1f})")
             time.sleep(max(0.0, interval - move_time))
         g.recenter()
     return frames
 
 
 def main(argv: list[str] | None = None) -> None:
-    p = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--interface", default="socketcan")
     p.add_argument("--channel", default="can0")
     p.add_argument("--start", type=float, default=-60.0, help="first yaw, degrees")
