@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from typing import TextIO
 
@@ -12,7 +13,8 @@ from ..protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
 
 
 @click.command("decode")
-@click.argument("source", type=click.File("r"), default="-")
+# errors="replace": a binary or mis-encoded line becomes a bad_line, not a crash.
+@click.argument("source", type=click.File("r", encoding="utf-8", errors="replace"), default="-")
 @click.option("--stats", is_flag=True, help='End with a {"stats": ...} line of counters.')
 @click.option(
     "--max-len",
@@ -28,6 +30,17 @@ def decode_cmd(source: TextIO, stats: bool, max_len: int) -> None:
     format is specified in vectors/README.md.
     """
     out = sys.stdout
-    for line in decode_lines(source, stats=stats, max_len=max_len):
-        out.write(line + "\n")
+    # Reading a live pipe (candump | djir decode), print each line as it is decoded; a
+    # file is written in buffered blocks, which is several times faster on big logs.
+    live = source is sys.stdin or getattr(source, "name", None) in ("<stdin>", "-")
+    try:
+        for line in decode_lines(source, stats=stats, max_len=max_len):
+            out.write(line + "\n")
+            if live:
+                out.flush()
         out.flush()
+    except BrokenPipeError:
+        # The reader went away (djir decode log | head): stop quietly, as cat does.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, out.fileno())
+        sys.exit(1)

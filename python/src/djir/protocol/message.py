@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 from ..errors import DecodeError, FieldRangeError, UnknownCommandError
 from .commands._base import Command, Reply
-from .packet import CMD_TYPE_NO_REPLY, CMD_TYPE_REPLY, CMD_TYPE_REPLY_REQUIRED, Packet
+from .packet import CMD_TYPE_NO_REPLY, CMD_TYPE_REPLY, CMD_TYPE_REPLY_FRAME, CMD_TYPE_REPLY_REQUIRED, Packet
 from .registry import CMD_SETS, REGISTRY, decode_command, decode_reply
 
 __all__ = ["ReplyLayout", "command_packet", "reply_packet", "Decoded", "decode", "reply_layout"]
@@ -30,7 +30,9 @@ def command_packet(cmd: Command, seq: int, cmd_type: int | None = None) -> Packe
     command is never answered."""
     if cmd_type is None:
         cmd_type = CMD_TYPE_REPLY_REQUIRED if cmd.expects_reply() else CMD_TYPE_NO_REPLY
-    if cmd_type & 0x20:
+    if isinstance(cmd_type, bool) or not isinstance(cmd_type, int) or not 0 <= cmd_type <= 0xFF:
+        raise FieldRangeError("cmd_type", cmd_type, "integer 0..255 with bit 5 clear")
+    if cmd_type & CMD_TYPE_REPLY_FRAME:
         raise FieldRangeError("cmd_type", cmd_type, "a command frame type (bit 5 clear)")
     return Packet(data=bytes([cmd.CMD_SET, cmd.CMD_ID]) + cmd.encode(), seq=seq, cmd_type=cmd_type)
 
@@ -44,9 +46,25 @@ def reply_packet(
     cmd_type: int = CMD_TYPE_REPLY,
 ) -> Packet:
     """Frame a reply to CmdSet/CmdID in either layout (the emulator produces both)."""
-    layout = ReplyLayout(layout)
+    try:
+        layout = ReplyLayout(layout)
+    except ValueError:
+        raise FieldRangeError("layout", layout, "latest or legacy") from None
+    for name, value in (("cmd_set", cmd_set), ("cmd_id", cmd_id)):
+        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 0xFF:
+            raise FieldRangeError(name, value, "integer 0..255")
+    if isinstance(cmd_type, bool) or not isinstance(cmd_type, int) or not cmd_type & CMD_TYPE_REPLY_FRAME:
+        raise FieldRangeError("cmd_type", cmd_type, "a reply frame type (bit 5 set), normally 0x20")
     body = reply.encode()
-    data = body if layout is ReplyLayout.LEGACY else bytes([cmd_set, cmd_id]) + body
+    if layout is ReplyLayout.LEGACY:
+        if body[0] in CMD_SETS:
+            # A receiver would take the return code for a CmdSet and read the latest layout.
+            raise FieldRangeError(
+                "return_code", body[0], "not 0x0D or 0x0E in the legacy layout (it would read as a CmdSet)"
+            )
+        data = body
+    else:
+        data = bytes([cmd_set, cmd_id]) + body
     return Packet(data=data, seq=seq, cmd_type=cmd_type)
 
 

@@ -63,6 +63,12 @@ class Packet:
     reserved: bytes = b"\x00\x00\x00"
 
     def __post_init__(self) -> None:
+        if not isinstance(self.data, (bytes, bytearray, memoryview)):
+            raise FieldRangeError("data", self.data, "bytes")
+        if not isinstance(self.data, bytes):
+            object.__setattr__(self, "data", bytes(self.data))
+        if not isinstance(self.reserved, (bytes, bytearray)):
+            raise FieldRangeError("reserved", self.reserved, "exactly 3 bytes")
         _check("seq", self.seq, 0, 0xFFFF)
         _check("cmd_type", self.cmd_type, 0, 0xFF)
         _check("enc", self.enc, 0, 0xFF)

@@ -206,7 +206,11 @@ MAX_PAYLOAD = 1005
 def _params(field: str, value: object, *, min_count: int, max_bytes: int) -> tuple[UserParam, ...]:
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         raise FieldRangeError(field, value, "a list of parameters")
-    params = tuple(param_from_fields(p) for p in value)
+    # A RawParam holding what a typed parameter describes (known ID, 1 byte) becomes that
+    # typed parameter, so a message equals what decoding its own bytes gives back.
+    params = tuple(
+        parse_param(p.id, p.value) if isinstance(p, RawParam) else p for p in (param_from_fields(q) for q in value)
+    )
     if len(params) < min_count:
         raise FieldRangeError(field, list(params), f"at least {min_count} parameter(s)")
     size = len(encode_tlvs(params))
