@@ -22,6 +22,7 @@ import click
 
 from ..emulator import Emulator, EmulatorConfig, Faults, SlcanPtyBus
 from ..errors import FieldRangeError
+from ..protocol.message import ReplyLayout
 from ._bus import open_bus
 from ._exit import AdapterError, UsageFailure
 from ._settings import BusConfig, Settings
@@ -167,17 +168,49 @@ def sim_cmd(
         raise UsageFailure(str(exc)) from None
 
     log = _Log(quiet)
+    stop = threading.Event()
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        stop.set()
+
+    # Handlers first: a Ctrl-C or SIGTERM any time after the path is printed stops cleanly.
+    previous: dict[signal.Signals, Any] = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        previous[sig] = signal.signal(sig, on_signal)
+    try:
+        emu = _run(config, use_pty, interface, channel, bitrate, handle_angles, duration, log, stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    s = emu.stats
+    log(
+        f"stopped: {s.packets_received} packets received, {s.replies_sent} replies, {s.pushes_sent} pushes, "
+        f"{s.bad_crc} bad CRC dropped"
+    )
+
+
+def _run(
+    config: EmulatorConfig,
+    use_pty: bool,
+    interface: str | None,
+    channel: str | None,
+    bitrate: int | None,
+    handle_angles: tuple[float, float, float] | None,
+    duration: float | None,
+    log: _Log,
+    stop: threading.Event,
+) -> Emulator:
     bus: can.BusABC
     if use_pty:
         try:
-            bus = SlcanPtyBus()
+            pty_bus = SlcanPtyBus()
         except OSError as exc:
             raise AdapterError(f"cannot open a pseudo-terminal: {exc}") from None
-        assert isinstance(bus, SlcanPtyBus)
-        bus.add_listener(log)
-        sys.stdout.write(bus.pty_path + "\n")
+        pty_bus.add_listener(log)
+        sys.stdout.write(pty_bus.pty_path + "\n")
         sys.stdout.flush()
-        where = f"slcan pseudo-terminal {bus.pty_path}"
+        where = f"slcan pseudo-terminal {pty_bus.pty_path}"
+        bus = pty_bus
     else:
         assert interface is not None
         bus = open_bus(BusConfig(interface=interface, channel=channel, bitrate=bitrate or 1_000_000))
@@ -185,27 +218,16 @@ def sim_cmd(
 
     emu = Emulator(bus, config, own_bus=True)
     emu.add_listener(log)
-    stop = threading.Event()
-
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        stop.set()
-
-    previous: dict[signal.Signals, Any] = {}
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        previous[sig] = signal.signal(sig, on_signal)
     try:
         emu.start()
         if handle_angles is not None:
             emu.set_handle(*handle_angles)
         faults = config.faults
-        fault_text = (
-            ", faults "
-            + " ".join(f"{n}={getattr(faults, n):g}" for n in ("drop", "corrupt", "duplicate", "delay", "reorder"))
-            if faults.any
-            else ""
-        )
+        names = ("drop", "corrupt", "duplicate", "delay", "reorder")
+        fault_text = (", faults " + " ".join(f"{n}={getattr(faults, n):g}" for n in names)) if faults.any else ""
+        layout = ReplyLayout(config.layout).value
         log(
-            f"virtual DJI RS gimbal on {where}: layout {layout}, push {push_rate:g} Hz{fault_text}; "
+            f"virtual DJI RS gimbal on {where}: layout {layout}, push {config.push_rate_hz:g} Hz{fault_text}; "
             "listening on 0x223, answering on 0x222. Ctrl-C stops."
         )
         deadline = None if duration is None else time.monotonic() + duration
@@ -216,10 +238,4 @@ def sim_cmd(
             stop.wait(wait)
     finally:
         emu.stop()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-    s = emu.stats
-    log(
-        f"stopped: {s.packets_received} packets received, {s.replies_sent} replies, {s.pushes_sent} pushes, "
-        f"{s.bad_crc} bad CRC dropped"
-    )
+    return emu

@@ -1,0 +1,84 @@
+"""``djir sim`` as a user runs it: usage errors, options that reach the model, clean stops."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from collections.abc import Callable
+from typing import Any
+
+import can
+import pytest
+
+from djir.emulator import HostLink
+from djir.protocol.commands import ReturnCode
+from djir.protocol.commands import camera as cam
+from djir.protocol.commands import gimbal as g
+
+
+def run_sim(*args: str, timeout: float = 20.0) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "djir.cli.main", "sim", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        ((), "nothing to join"),
+        (("--pty", "-i", "virtual"), "choose one"),
+        (("--pty", "--handle", "1,2"), "YAW,ROLL,PITCH"),
+        (("--pty", "--drop", "2"), "--drop"),
+        (("--pty", "--layout", "newest"), "--layout"),
+    ],
+)
+def test_usage_errors_exit_2_and_say_why(args: tuple[str, ...], message: str) -> None:
+    result = run_sim(*args)
+    assert result.returncode == 2
+    assert message in result.stderr
+    assert "/dev/" not in result.stdout  # nothing was opened
+
+
+def test_missing_adapter_exits_3_naming_it() -> None:
+    result = run_sim("-i", "slcan", "-c", "/dev/does-not-exist", "--duration", "1")
+    assert result.returncode == 3
+    assert "/dev/does-not-exist" in result.stderr
+
+
+def test_duration_on_a_python_can_bus() -> None:
+    result = run_sim("-i", "virtual", "-c", "djir-sim-cli-test", "--duration", "0.3")
+    assert result.returncode == 0, result.stderr
+    assert "virtual DJI RS gimbal on virtual channel djir-sim-cli-test" in result.stdout
+    assert "stopped:" in result.stdout
+
+
+def test_options_reach_the_model(sim_factory: Callable[..., Any]) -> None:
+    sim = sim_factory("--handle", "30,0,0", "--no-camera", "--drop", "0", "--seed", "3")
+    bus = can.Bus(interface="slcan", channel=sim.path, sleep_after_open=0)
+    try:
+        host = HostLink(bus)
+        att = host.request(g.GetAngles(query=g.AngleQuery.ATTITUDE))
+        joint = host.request(g.GetAngles(query=g.AngleQuery.JOINT))
+        assert isinstance(att, g.AnglesReply) and isinstance(joint, g.AnglesReply)
+        assert (att.yaw, joint.yaw) == (30.0, 0.0)
+        assert host.request(cam.CameraControl()).return_code == ReturnCode.EXECUTION_FAILED
+    finally:
+        bus.shutdown()
+    assert sim.stop() == 0
+    assert any("refused (no camera connected)" in line for line in sim.lines)
+
+
+def test_faults_from_the_command_line(sim_factory: Callable[..., Any]) -> None:
+    sim = sim_factory("--drop", "1", "--quiet")
+    bus = can.Bus(interface="slcan", channel=sim.path, sleep_after_open=0)
+    try:
+        host = HostLink(bus)
+        seq = host.send(g.GetAngles())
+        host.poll(0.3)
+        assert all(d.packet.seq != seq for d in host.raw_replies)
+    finally:
+        bus.shutdown()
+    assert sim.stop() == 0
