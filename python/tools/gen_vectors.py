@@ -973,6 +973,14 @@ def stream_vectors() -> list[Vector]:
             [encode_packet(Packet(data=b"\x0e\x02\x02\x00\x00", seq=0x004D, cmd_type=0x20)).hex()],
         ),
         (
+            "user params replies with a cut TLV: failed gives its return code, success is bad_payload",
+            "notes",
+            [
+                encode_packet(Packet(data=b"\x0e\x0b\x02\x22", seq=0x0050, cmd_type=0x20)).hex(),
+                encode_packet(Packet(data=b"\x0e\x0b\x00\x22\x02\x01", seq=0x0051, cmd_type=0x20)).hex(),
+            ],
+        ),
+        (
             "DJI demo's one-byte camera command",
             "notes",
             [encode_packet(Packet(data=b"\x0d\x00\x03", seq=0x004E)).hex()],

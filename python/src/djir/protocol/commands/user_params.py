@@ -199,7 +199,10 @@ def param_from_fields(d: Mapping[str, Any] | UserParam) -> UserParam:
     return parse_param(pid, RawParam(pid, d["raw"]).value)
 
 
-#: The most payload bytes a packet carries after CmdSet/CmdID (1023 - 12 - 4 - 2).
+#: The most payload bytes a packet carries after CmdSet/CmdID (1023 - 12 - 4 - 2). A reply
+#: body (return code + TLVs) is as long in the latest layout; the legacy layout, without
+#: CmdSet/CmdID, could carry two more TLV bytes, but such a reply could not be re-framed in
+#: the latest layout, so replies are held to the same limit: 1004 TLV bytes.
 MAX_PAYLOAD = 1005
 
 
