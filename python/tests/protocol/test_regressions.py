@@ -145,3 +145,18 @@ def test_commands_all_is_a_literal_list() -> None:
     names = {elt.value for elt in value.elts if isinstance(elt, ast.Constant)}
     assert {"SpeedControl", "FocusSetPosition", "RecordingState", "format_version"} <= names
     assert names <= set(dir(c)) and names <= set(dir(protocol))
+
+
+def test_unknown_enum_values_are_limited_to_the_field_width() -> None:
+    # "unknown_0x100" was accepted as a return code and failed at encode time with a bare
+    # ValueError from bytes(); roll mode 8 overflowed its 3 bits the same way.
+    from djir.protocol.registry import reply_from_fields
+
+    with pytest.raises(FieldRangeError) as info:
+        reply_from_fields("position_control", {"return_code": "unknown_0x100"})
+    assert info.value.field == "return_code"
+    with pytest.raises(FieldRangeError) as info:
+        c.FollowFunction(roll_mode=8)
+    assert info.value.field == "roll_mode"
+    assert c.FollowFunction(roll_mode=7).value == b"\x38"
+    assert reply_from_fields("position_control", {"return_code": "unknown_0xfe"}).encode() == b"\xfe"

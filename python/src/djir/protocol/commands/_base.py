@@ -41,12 +41,19 @@ class DjirEnum(enum.IntEnum):
 
     @classmethod
     def _missing_(cls, value: object) -> Any:
-        if isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= 0xFFFF:
+        # Only values the wire field can hold: an unknown 0x100 in a one-byte field would
+        # otherwise fail with a bare ValueError at encode time instead of a range error.
+        if isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= cls.max_value():
             member = int.__new__(cls, value)
             member._name_ = f"unknown_0x{value:02x}"
             member._value_ = value
             return member
         return None
+
+    @classmethod
+    def max_value(cls) -> int:
+        """The largest value the field holding this enum can carry (one byte by default)."""
+        return 0xFF
 
     @property
     def is_known(self) -> bool:

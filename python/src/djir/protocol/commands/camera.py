@@ -20,6 +20,10 @@ class CameraCommand(DjirEnum):
     CENTER_FOCUS = 0x0005
     END_CENTER_FOCUS = 0x000B
 
+    @classmethod
+    def max_value(cls) -> int:
+        return 0xFFFF  # uint16 LE on the wire
+
 
 @dataclass(frozen=True)
 class CameraControl(Command):

@@ -786,6 +786,10 @@ class AutoTuneType(DjirEnum):
     DEFAULT = 0
     SINGLE_ATTITUDE = 1
 
+    @classmethod
+    def max_value(cls) -> int:
+        return 0x7F  # bits 7..1 of the TLV value
+
 
 @dataclass(frozen=True)
 class AutoTune(Command):

@@ -28,6 +28,10 @@ class RollMode(DjirEnum):
     ROLL_360 = 2
     ROLL_360_3D = 3
 
+    @classmethod
+    def max_value(cls) -> int:
+        return 7  # bits 5..3 of TLV 0x22
+
 
 @dataclass(frozen=True)
 class ParameterTable:
