@@ -16,6 +16,7 @@ from .. import __version__
 from ._exit import ExitCode
 from ._settings import Settings, global_options
 from .decode_cmd import decode_cmd
+from .demo_cmd import demo_cmd
 from .frame_cmd import frame_group
 from .gimbal_cmds import COMMANDS
 from .sim_cmd import sim_cmd
@@ -53,6 +54,7 @@ for _cmd in COMMANDS:
     cli.add_command(_cmd)
 cli.add_command(watch_cmd)
 cli.add_command(sim_cmd)
+cli.add_command(demo_cmd)
 
 
 def main() -> None:
