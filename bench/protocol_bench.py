@@ -7,7 +7,7 @@ CAN-frame-sized chunks (8 bytes, as a bus delivers them) and in 64 KiB chunks; a
 encoded per second (typed command to framed bytes). Target: >= 3 MB/s decode (a saturated
 1 Mbit/s bus carries about 60 kB/s of packet bytes), aim 10.
 
-Usage: ``bench/protocol_bench.py [--seconds S]`` (each figure is the best of 3 runs).
+Usage: ``bench/protocol_bench.py [--seconds S]`` (each figure is the best of 5 runs).
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def bench_reassembly(stream: bytes, chunk: int, full_decode: bool) -> tuple[floa
         reasm.flush()
         return time.perf_counter() - t0
 
-    elapsed = best_of(3, run)
+    elapsed = best_of(5, run)
     return len(stream) / elapsed / 1e6, count
 
 

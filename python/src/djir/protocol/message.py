@@ -6,10 +6,10 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
-from ..errors import DecodeError, FieldRangeError, UnknownCommandError
+from ..errors import DecodeError, FieldRangeError
 from .commands._base import Command, Reply
 from .packet import CMD_TYPE_NO_REPLY, CMD_TYPE_REPLY, CMD_TYPE_REPLY_FRAME, CMD_TYPE_REPLY_REQUIRED, Packet
-from .registry import CMD_SETS, REGISTRY, decode_command, decode_reply
+from .registry import CMD_SETS, REGISTRY, decode_reply_of
 
 __all__ = ["ReplyLayout", "command_packet", "reply_packet", "Decoded", "decode", "reply_layout"]
 
@@ -101,8 +101,10 @@ class Decoded:
 
     @property
     def is_push(self) -> bool:
-        spec = REGISTRY.get((self.cmd_set or -1, self.cmd_id or -1))
-        return spec is not None and spec.is_push and not self.is_reply
+        if self.cmd_set is None or self.cmd_id is None or self.is_reply:
+            return False
+        spec = REGISTRY.get((self.cmd_set, self.cmd_id))
+        return spec is not None and spec.is_push
 
 
 def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
@@ -112,10 +114,11 @@ def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
     a legacy reply cannot be decoded without it.
     """
     data = packet.data
-    if packet.is_encrypted:
-        return Decoded(packet, None, None, None, None, data, None, "encrypted", "ENC type is not 0")
+    if packet.enc:  # Packet.is_encrypted, inlined: this runs for every packet
+        return Decoded(packet, None, None, None, None, data, None, "encrypted", "ENC is not 0")
     layout: ReplyLayout | None = None
-    if packet.is_reply:
+    is_reply = packet.cmd_type & CMD_TYPE_REPLY_FRAME
+    if is_reply:
         layout = reply_layout(data)
         if layout is ReplyLayout.LATEST:
             cmd_set, cmd_id, payload = data[0], data[1], data[2:]
@@ -136,12 +139,10 @@ def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
         return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", "not in the registry")
     try:
         message: Command | Reply
-        if packet.is_reply:
-            message = decode_reply(cmd_set, cmd_id, payload)
+        if is_reply:
+            message = decode_reply_of(spec, payload)
         else:
-            message = decode_command(cmd_set, cmd_id, payload)
-    except UnknownCommandError as exc:  # pragma: no cover - guarded above
-        return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", str(exc))
+            message = spec.decode_command(payload)
     except DecodeError as exc:
         return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", str(exc))
     return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, message)

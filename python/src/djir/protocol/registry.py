@@ -139,12 +139,16 @@ def decode_command(cmd_set: int, cmd_id: int, payload: bytes) -> Command:
 
 def decode_reply(cmd_set: int, cmd_id: int, body: bytes) -> Reply:
     """Decode a reply body. A failed reply may be cut short: then only its return code counts."""
-    spec = lookup(cmd_set, cmd_id)
-    body = bytes(body)
-    if spec.decode_reply_body is None:
+    return decode_reply_of(lookup(cmd_set, cmd_id), bytes(body))
+
+
+def decode_reply_of(spec: CommandSpec, body: bytes) -> Reply:
+    """:func:`decode_reply` for a spec already looked up (the decode hot path)."""
+    decoder = spec.decode_reply_body
+    if decoder is None:
         raise DecodeError(f"{spec.name} is never answered, yet a reply arrived")
     try:
-        return spec.decode_reply_body(body)
+        return decoder(body)
     except DecodeError:
         if body and body[0] != ReturnCode.SUCCESS:
             return StatusReply(return_code=ReturnCode(body[0]))

@@ -16,6 +16,7 @@ bounded by ``max_len``: at most one candidate packet is ever buffered.
 
 from __future__ import annotations
 
+import struct
 from dataclasses import dataclass, fields
 
 from ..errors import FieldRangeError
@@ -25,6 +26,8 @@ from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet, pac
 __all__ = ["StreamError", "StreamStats", "Reassembler"]
 
 _SOF_BYTES = bytes([SOF])
+_HEADER = struct.Struct("<BHBB3sH")
+_U32 = struct.Struct("<I")
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,21 +131,14 @@ class Reassembler:
                 break
             self._header_ok = False
             end = i + length
-            if crc32(buf[i : end - 4]) != int.from_bytes(buf[end - 4 : end], "little"):
+            if crc32(buf[i : end - 4]) != _U32.unpack_from(buf, end - 4)[0]:
                 stats.bad_crc32 += 1
                 out.append(StreamError("bad_crc32"))
                 i += 1
                 continue
-            verlen = buf[i + 1] | (buf[i + 2] << 8)
+            _sof, verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
             out.append(
-                packet_from_wire(
-                    bytes(buf[i + HEADER_LEN : end - 4]),
-                    buf[i + 8] | (buf[i + 9] << 8),
-                    buf[i + 3],
-                    buf[i + 4],
-                    verlen >> 10,
-                    bytes(buf[i + 5 : i + 8]),
-                )
+                packet_from_wire(bytes(buf[i + HEADER_LEN : end - 4]), seq, cmd_type, enc, verlen >> 10, reserved)
             )
             stats.packets += 1
             i = end
