@@ -114,12 +114,13 @@ class SeqAllocator:
 
 
 class _Pending:
-    __slots__ = ("future", "key", "name", "timer")
+    __slots__ = ("future", "key", "name", "seq", "timer")
 
-    def __init__(self, future: asyncio.Future[Reply], key: tuple[int, int], name: str) -> None:
+    def __init__(self, future: asyncio.Future[Reply], key: tuple[int, int], name: str, seq: int) -> None:
         self.future = future
         self.key = key
         self.name = name
+        self.seq = seq
         self.timer: asyncio.TimerHandle | None = None
 
 
@@ -165,7 +166,7 @@ class Transactions:
         seq = self._seq.allocate(self._in_use)
         raw = command_packet(cmd, seq).encode()
         fut: asyncio.Future[Reply] = loop.create_future()
-        pending = _Pending(fut, (cmd.CMD_SET, cmd.CMD_ID), cmd.NAME)
+        pending = _Pending(fut, (cmd.CMD_SET, cmd.CMD_ID), cmd.NAME, seq)
         self._pending[seq] = pending
         try:
             self._send(raw)
@@ -174,13 +175,17 @@ class Transactions:
             raise
         self.stats.requests += 1
         pending.timer = loop.call_later(timeout, self._expire, seq, pending, timeout)
-        fut.add_done_callback(lambda f: self._on_cancel(seq, pending) if f.cancelled() else None)
+        fut.add_done_callback(self._on_done)
         return fut
 
-    def _on_cancel(self, seq: int, pending: _Pending) -> None:
+    def _on_done(self, fut: asyncio.Future[Reply]) -> None:
         """The caller gave up (cancelled): forget the request; a reply still on its way
         is then counted as late, never handed to anyone."""
-        if self._pending.get(seq) is pending:
+        if not fut.cancelled():
+            return
+        pending = next((p for p in self._pending.values() if p.future is fut), None)
+        if pending is not None:
+            seq = pending.seq
             del self._pending[seq]
             if pending.timer is not None:
                 pending.timer.cancel()

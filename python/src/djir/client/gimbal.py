@@ -11,6 +11,8 @@ Threading: the transport's reader thread only hands whole packets to the event l
 from __future__ import annotations
 
 import asyncio
+import collections
+import threading
 import time
 from collections.abc import Awaitable, Callable, Generator
 from types import TracebackType
@@ -231,9 +233,27 @@ class Gimbal:
         loop = asyncio.get_running_loop()
         self._loop = loop
 
+        # Packets wait in an inbox; the loop is woken only when it is not already due to
+        # drain it, so a burst of packets costs one wake-up, not one each.
+        inbox: collections.deque[Packet] = collections.deque()
+        lock = threading.Lock()
+        due = [False]
+
+        def drain() -> None:
+            with lock:
+                batch = list(inbox)
+                inbox.clear()
+                due[0] = False
+            self._on_packets(batch)
+
         def on_packets(packets: list[Packet]) -> None:
+            with lock:
+                inbox.extend(packets)
+                if due[0]:
+                    return
+                due[0] = True
             try:
-                loop.call_soon_threadsafe(self._on_packets, packets)
+                loop.call_soon_threadsafe(drain)
             except RuntimeError:  # loop closed under us: the client is going away
                 pass
 

@@ -22,12 +22,24 @@ class GimbalState:
     auto_tune: Sample[AutoTuneProgress] | None = None
 
     def _update_from_push(self, p: ParameterPush, now: float) -> None:
+        # The push codec already validated every value: build without re-checking (this
+        # runs for every push, up to hundreds per second).
         if p.angles_valid:
             self.attitude = Sample(Angles(p.yaw, p.roll, p.pitch), now, "push")
             self.joint_angles = Sample(Angles(p.joint_yaw, p.joint_roll, p.joint_pitch), now, "push")
         if p.limits_valid:
-            self.limits = Sample(
-                AngleLimits(p.pitch_max, p.pitch_min, p.yaw_max, p.yaw_min, p.roll_max, p.roll_min), now, "push"
-            )
+            limits = _new(AngleLimits)
+            for name in _LIMIT_FIELDS:
+                _set(limits, name, getattr(p, name))
+            self.limits = Sample(limits, now, "push")
         if p.stiffness_valid:
-            self.stiffness = Sample(Stiffness(p.pitch_stiffness, p.roll_stiffness, p.yaw_stiffness), now, "push")
+            stiffness = _new(Stiffness)
+            _set(stiffness, "pitch", p.pitch_stiffness)
+            _set(stiffness, "roll", p.roll_stiffness)
+            _set(stiffness, "yaw", p.yaw_stiffness)
+            self.stiffness = Sample(stiffness, now, "push")
+
+
+_new = object.__new__
+_set = object.__setattr__
+_LIMIT_FIELDS = ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min")
