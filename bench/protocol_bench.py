@@ -17,6 +17,7 @@ import random
 import time
 from collections.abc import Callable
 
+from djir.decode import decode_lines
 from djir.protocol import (
     AnglesReply,
     AngleType,
@@ -33,7 +34,6 @@ from djir.protocol import (
     command_packet,
     decode,
     reply_packet,
-    segment,
 )
 
 
@@ -47,18 +47,36 @@ def realistic_stream(total: int = 1 << 20, seed: int = 1) -> bytes:
         seq = seq + 1 if seq < 0xFFFD else 3
         r = rng.random()
         if r < 0.30:
-            p = command_packet(SpeedControl(rng.randint(-3600, 3600) / 10, 0.0, rng.randint(-3600, 3600) / 10), seq)
+            p = command_packet(
+                SpeedControl(rng.randint(-3600, 3600) / 10, 0.0, rng.randint(-3600, 3600) / 10),
+                seq,
+            )
         elif r < 0.50:
             p = command_packet(GetAngles(), seq)
         elif r < 0.70:
-            reply = AnglesReply(ReturnCode.SUCCESS, AngleType.ATTITUDE, rng.randint(-1800, 1800) / 10, 0.5, -12.3)
-            p = reply_packet(0x0E, 0x02, reply, seq, rng.choice([ReplyLayout.LATEST, ReplyLayout.LEGACY]))
+            reply = AnglesReply(
+                ReturnCode.SUCCESS,
+                AngleType.ATTITUDE,
+                rng.randint(-1800, 1800) / 10,
+                0.5,
+                -12.3,
+            )
+            p = reply_packet(
+                0x0E,
+                0x02,
+                reply,
+                seq,
+                rng.choice([ReplyLayout.LATEST, ReplyLayout.LEGACY]),
+            )
         elif r < 0.80:
             p = reply_packet(0x0E, 0x01, StatusReply(), seq)
         elif r < 0.90:
             p = command_packet(JoystickControl(pitch_speed=rng.randint(-15000, 15000)), seq)
         elif r < 0.97:
-            p = command_packet(PositionControl(yaw=rng.randint(-1800, 1800) / 10, time_for_action=1.0), seq)
+            p = command_packet(
+                PositionControl(yaw=rng.randint(-1800, 1800) / 10, time_for_action=1.0),
+                seq,
+            )
         else:
             p = command_packet(ParameterPush(yaw=1.0, pitch=-2.0), seq, 0x00)
         out += p.encode()
@@ -117,14 +135,22 @@ def bench_encode_construct(n: int = 50_000) -> float:
     return n / best_of(3, run)
 
 
-def bench_segment(stream_packets: list[bytes]) -> float:
+def bench_driver(stream: bytes) -> tuple[float, float]:
+    """The ``djir decode`` path: candump text lines in, JSON lines out (MB/s of packet
+    bytes, and input lines per second)."""
+    lines = [
+        f"(1700000000.{k:06d}) can0 222#{stream[i : i + 8].hex().upper()}"
+        for k, i in enumerate(range(0, len(stream), 8))
+    ]
+
     def run() -> float:
         t0 = time.perf_counter()
-        for p in stream_packets:
-            segment(p)
+        for _ in decode_lines(lines):
+            pass
         return time.perf_counter() - t0
 
-    return sum(map(len, stream_packets)) / best_of(3, run) / 1e6
+    elapsed = best_of(3, run)
+    return len(stream) / elapsed / 1e6, len(lines) / elapsed
 
 
 def main() -> None:
@@ -138,6 +164,8 @@ def main() -> None:
         print(f"  reassembly (framing + CRCs), {label:17}: {mbs:6.2f} MB/s  ({count} packets)")
         mbs, _ = bench_reassembly(stream, chunk, full_decode=True)
         print(f"  full decode (+ typed messages), {label:13}: {mbs:6.2f} MB/s")
+    mbs, lps = bench_driver(stream[: len(stream) // 4])
+    print(f"  decode driver (candump lines -> JSON lines)   : {mbs:6.2f} MB/s  ({lps:.0f} lines/s)")
     print(f"  encode, prebuilt command -> packet bytes      : {bench_encode():9.0f} packets/s")
     print(f"  encode, construct + validate + frame          : {bench_encode_construct():9.0f} packets/s")
 
