@@ -81,6 +81,10 @@ def test_bad_values_exit_2_and_send_nothing(djir: Any, pty_args: list[str], emul
         (["param", "set", "parameter_table=3"], "--table", "0..2"),
         (["follow", "drift"], "drift", "lock"),
         (["move"], "--yaw", "at least one"),
+        (["joystick", "--yaw", "1.5"], "--yaw", "-1.0..1.0"),
+        (["dial", "-2"], "VALUE", "-1.0..1.0"),
+        (["announce", "1.2.3"], "VERSION", "AA.BB.CC.DD"),
+        (["speed", "--yaw", "5", "--rate", "500"], "--rate", "2..100 Hz"),
     ]
     for args, option, allowed in cases:
         r = djir(*pty_args, *args)
@@ -197,3 +201,25 @@ def test_against_djir_sim_pty_process(djir: Any, sim_process: Any) -> None:
     assert r.code == 2 and "--roll" in r.err
     time.sleep(0.2)
     assert sim_process.lines[before:] == []
+
+
+def test_refusals_exit_1_and_external_input_moves_the_gimbal(djir: Any, pty_args: list[str], emulator: Any) -> None:
+    r = djir(*pty_args, "limits", "set", "--roll-max", "40")  # in the protocol's range, not the gimbal's
+    assert r.code == 1 and "return code 0x02" in r.err
+    r = djir(*pty_args, "move", "--roll", "45")
+    assert r.code == 1 and "position_control" in r.err
+
+    djir(*pty_args, "follow", "lock")
+    yaw0 = emulator.state.attitude.yaw
+    r = djir(*pty_args, "--json", "joystick", "--yaw", "1.0", "--for", "0.5")
+    assert r.code == 0, r.err
+    assert r.json()["sent"] >= 5
+    time.sleep(0.1)
+    assert emulator.state.attitude.yaw != pytest.approx(yaw0, abs=0.5), "joystick input did not move the model"
+    yaw1 = emulator.state.attitude.yaw
+    time.sleep(0.3)
+    assert emulator.state.attitude.yaw == pytest.approx(yaw1, abs=0.2), "the stick was not centred at the end"
+    before = emulator.stats.packets_received
+    assert djir(*pty_args, "announce", "02.01.00.00").code == 0
+    assert djir(*pty_args, "--json", "version", "--device", "remote_controller").json()["device_id"] == 2
+    assert emulator.stats.packets_received >= before + 3  # version check, announcement, version check + query

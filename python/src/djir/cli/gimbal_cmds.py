@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import click
 
 from ..protocol.commands import (
+    DEVICE_ID_REMOTE_CONTROLLER,
+    DEVICE_ID_SDK,
     ActiveTrack,
     AutoTuneType,
     CameraCommand,
@@ -26,6 +28,7 @@ from ..protocol.commands import (
     FollowMode,
     GetUserParams,
     ModeAction,
+    ModuleVersion,
     Orientation,
     PositionControl,
     RecenterSelfieFollow,
@@ -73,14 +76,24 @@ DEG = {"yaw": "°", "roll": "°", "pitch": "°"}
 # --- version / info ---------------------------------------------------------------------------
 
 
+DEVICES = {"sdk": DEVICE_ID_SDK, "remote_controller": DEVICE_ID_REMOTE_CONTROLLER}
+
+
 @click.command("version")
+@click.option(
+    "--device",
+    type=click.Choice(list(DEVICES)),
+    default="sdk",
+    show_default=True,
+    help="Which module to ask (0E/09 device ID 1 or 2).",
+)
 @global_options(subcommand=True)
-def version_cmd() -> None:
+def version_cmd(device: str) -> None:
     """The gimbal's R SDK version and which reply layout its firmware uses (alias: info)."""
     settings = get_settings()
 
     async def body(g: Gimbal) -> dict[str, Any]:
-        v = g.version or await g.get_version()
+        v = g.version if device == "sdk" and g.version is not None else await g.get_version(DEVICES[device])
         layout = g.reply_layout
         return {
             "device_id": v.device_id,
@@ -257,6 +270,98 @@ def speed_cmd(yaw: float, roll: float, pitch: float, duration: float, rate: floa
         f"released after {obj['duration']:.2f} s; now at yaw {a['yaw']:.1f}°, roll {a['roll']:.1f}°, "
         f"pitch {a['pitch']:.1f}°",
     )
+
+
+# --- joystick, dial (0E/0A) ---------------------------------------------------------------
+
+
+def _deflection(option: str, value: float) -> float:
+    if not -1.0 <= value <= 1.0:
+        raise usage_error(
+            f"invalid value for {option}: {value:g} is out of range (allowed: -1.0..1.0, full deflection)"
+        )
+    return value
+
+
+def _hold_checks(duration: float, rate: float) -> None:
+    if not 0.0 < duration <= 3600.0:
+        raise usage_error(f"invalid value for --for: {duration:g} is out of range (allowed: 0 < seconds <= 3600)")
+    if not 2.0 <= rate <= 100.0:
+        raise usage_error(f"invalid value for --rate: {rate:g} is out of range (allowed: 2..100 Hz)")
+
+
+async def _repeat(send: Callable[[], None], stop: Callable[[], None], duration: float, rate: float) -> int:
+    """Send at ``rate`` for ``duration`` (external input must be repeated, like a held stick),
+    then send the neutral position, also when cancelled."""
+    sent = 0
+    end = time.monotonic() + duration
+    try:
+        while time.monotonic() < end:
+            send()
+            sent += 1
+            await asyncio.sleep(min(1.0 / rate, max(0.0, end - time.monotonic())))
+    finally:
+        stop()
+        await asyncio.sleep(0.02)  # let the neutral frame leave before the bus closes
+    return sent
+
+
+@click.command("joystick")
+@click.option("--yaw", type=float, default=0.0, help="Yaw stick deflection, -1.0..1.0.")
+@click.option("--roll", type=float, default=0.0, help="Roll stick deflection, -1.0..1.0.")
+@click.option("--pitch", type=float, default=0.0, help="Pitch stick deflection, -1.0..1.0.")
+@click.option("--for", "duration", type=float, default=1.0, show_default=True, metavar="SECONDS")
+@click.option("--rate", type=float, default=20.0, show_default=True, metavar="HZ", help="Repeat rate (2..100 Hz).")
+@global_options(subcommand=True)
+def joystick_cmd(yaw: float, roll: float, pitch: float, duration: float, rate: float) -> None:
+    """Hold the joystick input (0E/0A type 1) for a time, then centre it. No reply."""
+    settings = get_settings()
+    yaw, roll, pitch = (_deflection(f"--{n}", v) for n, v in (("yaw", yaw), ("roll", roll), ("pitch", pitch)))
+    _hold_checks(duration, rate)
+
+    async def body(g: Gimbal) -> dict[str, Any]:
+        sent = await _repeat(lambda: g.joystick(pitch, roll, yaw), lambda: g.joystick(0.0, 0.0, 0.0), duration, rate)
+        return {"joystick": {"yaw": yaw, "roll": roll, "pitch": pitch}, "sent": sent}
+
+    obj = run(settings, body)
+    emit(settings, obj, f"joystick held for {duration:g} s ({obj['sent']} commands), then centred")
+
+
+@click.command("dial", context_settings={"ignore_unknown_options": True})  # `djir dial -0.5`
+@click.argument("value", type=float)
+@click.option("--for", "duration", type=float, default=1.0, show_default=True, metavar="SECONDS")
+@click.option("--rate", type=float, default=20.0, show_default=True, metavar="HZ", help="Repeat rate (2..100 Hz).")
+@global_options(subcommand=True)
+def dial_cmd(value: float, duration: float, rate: float) -> None:
+    """Turn the dial input (0E/0A type 2) at VALUE, -1.0..1.0, for a time, then stop. No reply."""
+    settings = get_settings()
+    value = _deflection("VALUE", value)
+    _hold_checks(duration, rate)
+
+    async def body(g: Gimbal) -> dict[str, Any]:
+        sent = await _repeat(lambda: g.dial(value), lambda: g.dial(0.0), duration, rate)
+        return {"dial": value, "sent": sent}
+
+    obj = run(settings, body)
+    emit(settings, obj, f"dial held for {duration:g} s ({obj['sent']} commands), then stopped")
+
+
+@click.command("announce")
+@click.argument("version", default="01.00.00.00")
+@click.option("--count", type=click.IntRange(1, 3600), default=1, show_default=True, help="How many, at 1 Hz.")
+@global_options(subcommand=True)
+def announce_cmd(version: str, count: int) -> None:
+    """Send the host's own version (v2.5 0E/09 announcement, AA.BB.CC.DD, no reply) at 1 Hz."""
+    settings = get_settings()
+    validate(lambda: ModuleVersion(DEVICE_ID_SDK, version), {"version": "VERSION"})  # type: ignore[arg-type]
+
+    async def body(g: Gimbal) -> dict[str, Any]:
+        for i in range(count):
+            g.announce_version(version)
+            await asyncio.sleep(1.0 if i + 1 < count else 0.02)
+        return {"announced": version, "count": count}
+
+    emit(settings, run(settings, body), f"announced host version {version} x{count}")
 
 
 # --- limits, stiffness ------------------------------------------------------------------------
@@ -779,6 +884,9 @@ COMMANDS: list[click.Command] = [
     angles_cmd,
     move_cmd,
     speed_cmd,
+    joystick_cmd,
+    dial_cmd,
+    announce_cmd,
     limits_group,
     stiffness_group,
     push_cmd,
