@@ -27,7 +27,7 @@ from djir.protocol import commands as c
 from djir.protocol import crc16, crc32, segment
 from djir.protocol.message import ReplyLayout, command_packet, reply_packet
 from djir.protocol.packet import Packet, encode_packet
-from djir.protocol.registry import command_from_fields
+from djir.protocol.registry import BY_NAME, command_from_fields
 
 Vector = dict[str, Any]
 
@@ -63,9 +63,26 @@ def decode_hex(*packets: bytes) -> list[dict[str, Any]]:
     return out
 
 
+#: Where the document specifies each command (for the names of ``document`` vectors).
+SECTIONS = {
+    **{(0x0E, i): f"2.3.4.{i + 1}" for i in range(0x12)},
+    (0x0D, 0x00): "2.3.5.1",
+    (0x0D, 0x01): "2.3.5.2",
+}
+
+
+def cite(name: str, source: str, cmd_set: int | None, cmd_id: int | None) -> str:
+    """Append the document section to a ``document`` vector's name."""
+    section = SECTIONS.get((cmd_set or 0, cmd_id or 0)) if cmd_set is not None else None
+    if source != "document" or section is None or name.startswith("document"):
+        return name
+    return f"{name} [document {section}]"
+
+
 def packet_vector(name: str, source: str, raw: bytes, request: bytes | None = None) -> Vector:
     objs = decode_hex(*([request] if request is not None else []), raw)
     decoded = objs[-1]
+    name = cite(name, source, decoded.get("cmd_set"), decoded.get("cmd_id"))
     if "error" in decoded or decoded.get("fields") is None:
         raise AssertionError(f"{name}: packet does not decode cleanly: {decoded}")
     if packet_from_object(decoded).encode() != raw:
@@ -737,7 +754,13 @@ def invalid_vectors() -> list[Vector]:
         else:
             raise AssertionError(f"{name}: {command} {fields} was accepted")
         out.append(
-            {"name": f"{command}: {name}", "source": source, "command": command, "fields": fields, "field": field}
+            {
+                "name": cite(f"{command}: {name}", source, BY_NAME[command].cmd_set, BY_NAME[command].cmd_id),
+                "source": source,
+                "command": command,
+                "fields": fields,
+                "field": field,
+            }
         )
     return out
 
