@@ -1,0 +1,13 @@
+# Examples, built by default and run by the tests (python/tests/c/test_examples.py).
+if(UNIX)
+  add_executable(djir-slcan slcan_gimbal.c)
+  target_link_libraries(djir-slcan PRIVATE djir)
+  target_compile_options(djir-slcan PRIVATE ${DJIR_WARNINGS})
+  set_target_properties(djir-slcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_executable(djir-socketcan socketcan_gimbal.c)
+  target_link_libraries(djir-socketcan PRIVATE djir)
+  target_compile_options(djir-socketcan PRIVATE ${DJIR_WARNINGS})
+  set_target_properties(djir-socketcan PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

@@ -1,0 +1,47 @@
+/*
+ * djir_crc.h: the protocol's CRC16 and CRC32.
+ *
+ * CRC16: poly 0x8005, init 0xC55C, reflected in/out, xorout 0.
+ * CRC32: poly 0x04C11DB7, init 0xC55C0000, reflected in/out, xorout 0.
+ * The init values are given before reflection; this reflected implementation starts both
+ * from 0x3AA3 (starting from 0xC55C gives CRCs a gimbal silently drops).
+ *
+ * Table-driven. Define DJIR_CRC_SMALL_TABLES (to 1) when compiling djir_crc.c to use
+ * 16-entry nibble tables (96 bytes of const data instead of 1536) at about twice the cost
+ * per byte; results are identical.
+ */
+#ifndef DJIR_CRC_H
+#define DJIR_CRC_H
+
+#include "djir_common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Reflected start value of the CRC16. */
+#define DJIR_CRC16_INIT 0x3AA3u
+/** Reflected start value of the CRC32. */
+#define DJIR_CRC32_INIT 0x00003AA3uL
+
+/**
+ * Continue a CRC16 over len bytes at data (data may be NULL when len is 0).
+ * Start with crc = DJIR_CRC16_INIT; the result of one call can be passed to the next, so
+ * djir_crc16_update(djir_crc16_update(I, a, n), b, m) equals the CRC of a then b.
+ * Cost: O(len), one table lookup per byte (two with small tables).
+ */
+uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
+
+/** djir_crc16_update(DJIR_CRC16_INIT, data, len). */
+uint16_t djir_crc16(const uint8_t *data, size_t len);
+
+/** As djir_crc16_update, for the CRC32 (start with DJIR_CRC32_INIT). */
+uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
+
+/** djir_crc32_update(DJIR_CRC32_INIT, data, len). */
+uint32_t djir_crc32(const uint8_t *data, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* DJIR_CRC_H */

@@ -1,0 +1,39 @@
+# C tests. Tier 1 (test_api, test_client): black-box, public headers only. Tier 2
+# (test_internal): white-box invariants of the reassembler and table equivalence.
+# test_vectors: every vectors/*.json file, compiled in by tools/gen_vectors_header.py.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(DJIR_VECTORS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../../vectors CACHE PATH "vectors/ directory")
+file(GLOB DJIR_VECTOR_FILES ${DJIR_VECTORS_DIR}/*.json)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/../tools/gen_vectors_header.py
+          ${DJIR_VECTORS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h
+  DEPENDS ${DJIR_VECTOR_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/../tools/gen_vectors_header.py
+  COMMENT "Generating vectors_data.h from vectors/*.json")
+
+set(DJIR_TEST_WARNINGS -Wall -Wextra -pedantic -Wshadow)
+if(DJIR_WERROR)
+  list(APPEND DJIR_TEST_WARNINGS -Werror)
+endif()
+
+add_executable(test_api test_api.c)
+target_link_libraries(test_api PRIVATE djir)
+add_executable(test_client test_client.c)
+target_link_libraries(test_client PRIVATE djir)
+add_executable(test_internal test_internal.c)
+target_link_libraries(test_internal PRIVATE djir)
+# A second copy of the CRC code with the small tables, symbols renamed, to compare.
+add_library(djir_crc_small OBJECT ../src/djir_crc.c)
+target_include_directories(djir_crc_small PRIVATE ../include)
+target_compile_definitions(djir_crc_small PRIVATE DJIR_CRC_SMALL_TABLES=1
+  djir_crc16_update=small_crc16_update djir_crc32_update=small_crc32_update
+  djir_crc16=small_crc16 djir_crc32=small_crc32)
+target_sources(test_internal PRIVATE $<TARGET_OBJECTS:djir_crc_small>)
+add_executable(test_vectors test_vectors.c msg_pack.c ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h)
+target_include_directories(test_vectors PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_vectors PRIVATE djir_decode_driver)
+
+foreach(t test_api test_client test_internal test_vectors)
+  target_compile_options(${t} PRIVATE ${DJIR_TEST_WARNINGS})
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
