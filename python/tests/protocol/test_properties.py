@@ -21,6 +21,7 @@ from typing import Any
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from djir.decode import decode_lines
 from djir.errors import FieldRangeError
 from djir.protocol import (
     REGISTRY,
@@ -379,3 +380,39 @@ def test_non_numbers_always_raise_naming_the_field(
         assert exc.field == field
     else:
         raise AssertionError(f"{name}.{field}={value!r} was accepted")
+
+
+# --- the decode driver --------------------------------------------------------------------
+
+
+def _driver_objects(lines: list[str]) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in decode_lines(lines, stats=True)]
+
+
+@given(streams(), st.lists(st.integers(1, 8), min_size=1, max_size=20), st.lists(st.booleans(), max_size=20))
+def test_driver_output_does_not_depend_on_line_or_frame_boundaries(
+    case: tuple[bytes, list[bytes]], sizes: list[int], foreign: list[bool]
+) -> None:
+    stream, _ = case
+    one_line = _driver_objects([stream.hex()])
+    pieces, i, k = [], 0, 0
+    while i < len(stream):
+        pieces.append(stream[i : i + sizes[k % len(sizes)]])
+        i, k = i + sizes[k % len(sizes)], k + 1
+    assert _driver_objects([p.hex(" ") for p in pieces]) == one_line
+    # The same bytes as 0x222 CAN frames, with foreign frames interleaved: identical
+    # objects except can_id, plus one foreign_id object (and count) per foreign frame.
+    lines: list[str] = []
+    for n, p in enumerate(pieces):
+        if n < len(foreign) and foreign[n]:
+            lines.append(f"(1700000000.{n:06d}) can0 426#{p.hex()}")
+        lines.append(f"(1700000000.{n:06d}) can0 222#{p.hex()}")
+    framed = _driver_objects(lines)
+    stats = framed[-1]["stats"]
+    assert stats.pop("foreign_frames") == sum(foreign[: len(pieces)])
+    ours = [o for o in framed[:-1] if o.get("error") != "foreign_id"]
+    expected = [{**o, "can_id": 0x222} if "can_id" in o else o for o in one_line[:-1]]
+    assert ours == expected
+    base = dict(one_line[-1]["stats"])
+    base.pop("foreign_frames")
+    assert stats == base
