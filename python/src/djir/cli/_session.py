@@ -66,9 +66,12 @@ def run(settings: Settings, body: Callable[[Gimbal], Awaitable[T]], *, check: bo
     except CliError:
         raise
     except TransportError as exc:
-        if isinstance(exc.__cause__, CommandTimeoutError):
+        cause = exc.__cause__
+        if isinstance(cause, CommandTimeoutError):
+            tries = "" if cause.attempts == 1 else f" (each of {cause.attempts} attempts)"
             raise NoReplyError(
-                f"no gimbal answered on {cfg.describe()} within {settings.timeout:g} s.\n{TIMEOUT_CAUSES}"
+                f"no gimbal answered the version request on {cfg.describe()} within {settings.timeout:g} s"
+                f"{tries}.\n{TIMEOUT_CAUSES}"
             ) from None
         raise AdapterError(f"{exc}\n{adapter_hint(cfg)}") from None
     except CommandTimeoutError as exc:
