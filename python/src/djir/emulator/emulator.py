@@ -5,8 +5,8 @@ the protocol registry, lets the model act and answers on 0x222 immediately (thro
 fault injector). Everything time-based runs as timers on the emulator's clock.
 
 Locks, always taken in this order: ``_rx_lock`` (one frame is being handled), ``_lock``
-(the model and counters), ``_send_lock`` (the CAN frames of one packet never interleave
-with another's).
+(the model), ``_send_lock`` (the CAN frames of one packet never interleave with another's),
+``_stats_lock`` (the counters; a leaf).
 """
 
 from __future__ import annotations
@@ -74,6 +74,7 @@ class Emulator:
         self._lock = threading.RLock()
         self._rx_lock = threading.Lock()
         self._send_lock = threading.Lock()
+        self._stats_lock = threading.Lock()  # a leaf: nothing is taken while holding it
         self._model = GimbalModel(self._config, self._clock.now())
         self._receiver = FrameReceiver(rx_id=HOST_TX_ID)
         self._stats = EmulatorStats()
@@ -209,7 +210,7 @@ class Emulator:
     @property
     def stats(self) -> EmulatorStats:
         """A snapshot of the counters (see :class:`~djir.emulator.state.EmulatorStats`)."""
-        with self._lock:
+        with self._stats_lock:
             return dataclasses.replace(self._stats)
 
     def configure(self, **changes: Any) -> EmulatorConfig:
@@ -630,19 +631,17 @@ class Emulator:
         try:
             self._bus.send(msg, timeout=0.1)
         except (can.CanError, OSError, ValueError) as exc:
-            with self._lock:
-                self._bump("send_errors")
+            self._bump("send_errors")
             _log.warning("emulator: sending on 0x%03X failed: %s", msg.arbitration_id, exc)
             return False
         if msg.arbitration_id == GIMBAL_TX_ID:
-            with self._lock:
-                self._bump("frames_sent")
+            self._bump("frames_sent")
         return True
 
     # --- bookkeeping ------------------------------------------------------------------
 
     def _bump(self, name: str, n: int = 1) -> None:
-        with self._lock:
+        with self._stats_lock:
             setattr(self._stats, name, getattr(self._stats, name) + n)
 
     def _say(self, line: str) -> None:
