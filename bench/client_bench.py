@@ -155,7 +155,11 @@ def main() -> int:
         mark = "" if target is None else ("  ok" if value <= target else f"  MISSED (target <= {target:g})")
         print(f"  {label:<44} {value:8.3f} {unit}{mark}")
 
-    print(f"client_bench: Python {sys.version.split()[0]}, python-can {can.__version__}, {os.cpu_count()} CPUs")
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(
+        f"client_bench: Python {sys.version.split()[0]}, python-can {can.__version__}, "
+        f"{os.cpu_count()} CPUs, load average {load}"
+    )
     print(f"round trip, get_attitude, {args.requests} sequential requests:")
     line("p50", r["rtt_p50_ms"], 1.0, "ms")
     line("p99", r["rtt_p99_ms"], 5.0, "ms")
@@ -164,7 +168,7 @@ def main() -> int:
     line("period jitter p50", r["jitter_p50_ms"], None, "ms")
     line("period jitter p99", r["jitter_p99_ms"], 2.0, "ms")
     line("period jitter max", r["jitter_max_ms"], None, "ms")
-    line(f"acknowledged ({int(r['stream_acked'])} of {int(r['stream_sent'])} sent)", r["stream_acked"], None, "")
+    print(f"  {'refreshes acknowledged':<44} {int(r['stream_acked']):8d} of {int(r['stream_sent'])}")
     print("client CPU (event loop + CAN reader threads) while streaming:")
     line("pushes received per second", r["push_rate_hz"], None, "Hz")
     line("CPU, percent of one core", r["cpu_percent"], 5.0, "%")

@@ -284,6 +284,13 @@ async def test_speed_stream_rejects_bad_values(pair: tuple[Gimbal, Emulator]) ->
         with pytest.raises(ValueError):
             s.set(yaw=1000.0)
         assert s.target == (0.0, 0.0, 0.0)
+        with pytest.raises(RuntimeError, match="already running"):
+            async with g.speed_stream():
+                pass
+        async with g.focus_stream():  # a different kind is fine
+            pass
+    async with g.speed_stream():  # the first one ended: a new one may start
+        pass
 
 
 async def test_closing_client_releases_open_stream(channel: str) -> None:

@@ -93,6 +93,11 @@ class _Stream:
         if self._task is not None:
             raise RuntimeError("stream already started")
         self._gimbal._check_usable()
+        rival = next((st for st in self._gimbal._streams if type(st) is type(self) and st.running), None)
+        if rival is not None:
+            # Two streams would fight over the same axes (or the same lens), each undoing
+            # the other's command every period.
+            raise RuntimeError(f"a {type(self).__name__} is already running on this client; stop it first")
         self._tick()  # the first command goes out now, not one period later
         self._check()
         self._task = asyncio.get_running_loop().create_task(self._run(), name=type(self).__name__)
