@@ -4,6 +4,7 @@ the emulator's counters prove what was or was not sent), and in-process with ``-
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -138,7 +139,12 @@ def test_speed_released_at_the_end_and_on_ctrl_c(djir: Any, pty_args: list[str],
 
 
 def test_sim_covers_every_subcommand(djir: Any) -> None:
-    """--sim: an in-process emulator per run, no hardware and no pty."""
+    """--sim: an in-process emulator per run, no hardware and no pty. In this process (click's
+    runner) for speed; the subprocess runs elsewhere in this module cover the console script."""
+    from click.testing import CliRunner
+
+    from djir.cli.main import cli
+
     ok = [
         ["version"],
         ["info"],
@@ -150,15 +156,19 @@ def test_sim_covers_every_subcommand(djir: Any) -> None:
         ["recenter"],
         ["selfie"],
         ["activetrack"],
+        ["orientation", "landscape"],
         ["camera", "shutter"],
+        ["camera", "center-focus"],
         ["focus", "get"],
         ["focus", "calibrate", "auto"],
-        ["focus", "set", "2048"],
+        ["focus", "set", "2048", "--hold", "0.1"],
+        ["dial", "0.1", "--for", "0.1"],
     ]
+    runner = CliRunner()
     for args in ok:
-        r = djir("--sim", "--json", *args)
-        assert r.code == 0, (args, r.err)
-        assert isinstance(r.json(), dict), args
+        res = runner.invoke(cli, ["--sim", "--json", *args])
+        assert res.exit_code == 0, (args, res.output)
+        assert isinstance(json.loads(res.output), dict), args
     r = djir("--sim", "--json", "push", "listen", "--count", "2", "--duration", "5")
     assert r.code == 0, r.err
     pushes = r.json_lines()
