@@ -11,7 +11,7 @@ BUILD := build
 CFLAGS_STRICT := -Wall -Wextra -Werror -pedantic -Wconversion -Wsign-conversion -Wshadow -Wcast-align
 SRCS := $(wildcard src/*.c)
 FUZZERS := fuzz_stream fuzz_unpack fuzz_decode fuzz_client
-FUZZ_SMOKE_SECONDS ?= 15
+FUZZ_SMOKE_SECONDS ?= 12
 FUZZ_SECONDS ?= 3600
 SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 

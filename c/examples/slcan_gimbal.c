@@ -7,7 +7,9 @@
  * Also works against the emulator: `djir sim --pty` prints the pseudo-terminal to use.
  * Exit status: 0 success, 1 gimbal/adapter error, 2 bad arguments.
  */
+#ifndef _DEFAULT_SOURCE
 #define _DEFAULT_SOURCE
+#endif
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>

@@ -9,7 +9,9 @@
  * Exit status: 0 success, 1 gimbal/bus error, 2 bad arguments, 77 AF_CAN not available
  * (no SocketCAN in this kernel, e.g. in a container).
  */
+#ifndef _DEFAULT_SOURCE
 #define _DEFAULT_SOURCE
+#endif
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>

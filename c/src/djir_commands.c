@@ -818,6 +818,9 @@ int djir_set_user_params_unpack(const uint8_t *p, size_t len, djir_set_user_para
     size_t n = 0;
     int rc;
     UNPACK_ARGS();
+    if (len > DJIR_MAX_PAYLOAD_LEN) {
+        return DJIR_E_LENGTH;
+    }
     rc = djir_tlv_count(p, len, &n);
     if (rc != DJIR_OK) {
         return rc;
@@ -834,7 +837,7 @@ int djir_user_params_reply_pack(const djir_user_params_reply_t *m, uint8_t *out,
 {
     size_t n = 0;
     ARGS();
-    CHECK(m->len < DJIR_MAX_PAYLOAD_LEN && (m->params != NULL || m->len == 0u), "params");
+    CHECK(m->len + 1u <= DJIR_MAX_PAYLOAD_LEN && (m->params != NULL || m->len == 0u), "params");
     CHECK(djir_tlv_count(m->params, m->len, &n) == DJIR_OK, "params");
     ROOM(m->len + 1u);
     out[0] = m->return_code;
@@ -849,8 +852,8 @@ int djir_user_params_reply_unpack(const uint8_t *p, size_t len, djir_user_params
     size_t n = 0;
     int rc;
     UNPACK_ARGS();
-    if (len == 0u) {
-        return DJIR_E_LENGTH;
+    if (len == 0u || len > DJIR_MAX_PAYLOAD_LEN) {
+        return DJIR_E_LENGTH; /* (a legacy body could be 2 bytes longer; no valid reply is) */
     }
     rc = djir_tlv_count(p + 1, len - 1u, &n);
     if (rc != DJIR_OK) {
