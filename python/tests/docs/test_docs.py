@@ -80,6 +80,8 @@ def _run_by_a_test(rel: str) -> bool:
         return True
     for base in (ROOT / "python" / "tests", ROOT / "c"):
         for f in base.rglob("*"):
+            if any(part.startswith("build") for part in f.relative_to(ROOT).parts):
+                continue  # build output names sources, it does not test them
             if (
                 f.is_file()
                 and f.suffix in (".py", ".txt", ".cmake", ".c", ".sh", ".mk", "")
@@ -220,3 +222,35 @@ def test_snippets_run(snippet_env: dict[str, str]) -> None:
             "exit 3",
             "exit 4",
         ]
+
+
+def test_readme_c_example_builds_and_prints_what_djir_frame_prints(tmp_path: Path) -> None:
+    """docs/snippets/readme_example.c against libdjir's sources, strict warnings, and its
+    output compared with the Python implementation's."""
+    import shutil
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    sources = sorted((ROOT / "c" / "src").glob("*.c"))
+    if cc is None or not sources or not (ROOT / "c" / "include" / "djir.h").is_file():
+        pytest.skip("no C compiler or no libdjir sources in c/")
+    exe = tmp_path / "readme_example"
+    flags = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Wconversion", "-Werror"]
+    cmd = [cc, *flags, "-I", str(ROOT / "c" / "include"), str(SNIPPETS / "readme_example.c"), *map(str, sources)]
+    build = subprocess.run(
+        [*cmd, "-o", str(exe)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert build.returncode == 0, build.stderr
+    got = subprocess.run([str(exe)], capture_output=True, text=True, timeout=10)
+    assert got.returncode == 0, got.stderr
+    djir = Path(sys.executable).with_name("djir")
+    args = ["frame", "position_control", "--yaw", "3.2", "--roll", "4.8", "--pitch", "6.4"]
+    want = subprocess.run(
+        [str(djir), *args, "--time-for-action", "2", "--seq", "0x1122", "--can"],
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
+    assert got.stdout == want.stdout and got.stdout.startswith("223#AA1A0003")
