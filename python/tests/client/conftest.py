@@ -8,7 +8,6 @@ import itertools
 import sys
 import threading
 import time
-import weakref
 from collections.abc import AsyncIterator, Iterator
 from pathlib import Path
 
@@ -17,13 +16,15 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-_buses: weakref.WeakSet[can.BusABC] = weakref.WeakSet()
+# Strong references: a bus a test forgot (even one it never kept a reference to) stays
+# alive until the test's teardown, where the check below finds it still open.
+_buses: list[can.BusABC] = []
 _orig_init = can.BusABC.__init__
 
 
 def _tracking_init(self: can.BusABC, *args: object, **kwargs: object) -> None:
     _orig_init(self, *args, **kwargs)  # type: ignore[arg-type]
-    _buses.add(self)
+    _buses.append(self)
 
 
 can.BusABC.__init__ = _tracking_init  # type: ignore[method-assign]
@@ -40,17 +41,18 @@ def channel() -> str:
 @pytest.fixture(autouse=True)
 def no_leaked_threads_or_buses() -> Iterator[None]:
     threads_before = set(threading.enumerate())
-    buses_before = {id(b) for b in _buses}
+    _buses.clear()
     yield
-    deadline = time.monotonic() + 2.0
+    deadline = time.monotonic() + 1.0
     while True:
         extra = [t for t in threading.enumerate() if t not in threads_before and t.is_alive()]
         if not extra or time.monotonic() > deadline:
             break
         time.sleep(0.01)
-    open_buses = [b for b in _buses if id(b) not in buses_before and not getattr(b, "_is_shutdown", True)]
+    open_buses = [b for b in _buses if not getattr(b, "_is_shutdown", True)]
     for b in open_buses:  # do not let one leak cascade into the next test
         b.shutdown()
+    _buses.clear()
     assert not extra, f"test leaked threads: {[t.name for t in extra]}"
     assert not open_buses, f"test leaked python-can buses: {open_buses}"
 

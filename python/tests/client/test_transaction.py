@@ -346,3 +346,47 @@ async def test_closed_client_refuses_calls(peer: ScriptedPeer) -> None:
     with pytest.raises(ClientClosedError):
         await g.get_attitude()
     await g.close()  # idempotent
+
+
+async def test_seq_wraps_around_end_to_end(channel: str) -> None:
+    with ScriptedPeer(channel) as peer:
+        async with client(peer) as g:
+            g._transactions._seq = SeqAllocator(start=SEQ_LAST - 2)
+            for _ in range(6):
+                assert (await g.get_attitude()).yaw == 10.5
+        seqs = [pkt.seq for cmd, pkt in peer.received if cmd.NAME == "get_angles"]
+        assert seqs == [SEQ_LAST - 2, SEQ_LAST - 1, SEQ_LAST, SEQ_FIRST, SEQ_FIRST + 1, SEQ_FIRST + 2]
+
+
+async def test_calls_from_another_thread_are_refused(peer: ScriptedPeer) -> None:
+    async with client(peer) as g:
+        errors: list[BaseException] = []
+
+        def other_thread() -> None:
+            try:
+                g.joystick(yaw=0.1)
+            except RuntimeError as exc:
+                errors.append(exc)
+
+        t = threading.Thread(target=other_thread)
+        t.start()
+        t.join()
+        assert errors and "event loop the client was started on" in str(errors[0])
+
+
+async def test_foreign_frames_reaching_the_reader_are_counted(channel: str) -> None:
+    """With the bus filter off (a bus shared with other software), other IDs, extended and
+    remote frames reach the reader and are ignored."""
+    with ScriptedPeer(channel) as peer:
+        g = Gimbal(can.Bus(interface="virtual", channel=channel), owns_bus=True, set_filters=False)
+        async with g:
+            for msg in (
+                can.Message(arbitration_id=0x426, data=b"\xaa" * 8, is_extended_id=False),
+                can.Message(arbitration_id=0x222, data=b"\xaa" * 8, is_extended_id=True),
+                can.Message(arbitration_id=0x222, is_remote_frame=True, is_extended_id=False, dlc=8),
+            ):
+                peer.bus.send(msg)
+            assert (await g.get_attitude()).yaw == 10.5
+            await asyncio.sleep(0.02)
+            assert g.stats["transport"]["foreign_frames"] == 3
+            assert g.stats["transport"]["stream_errors"] == 0

@@ -354,6 +354,14 @@ class Gimbal:
             raise ClientClosedError("the client is closed")
         if not self._started:
             raise ClientClosedError("the client is not started: use 'async with' or 'await g.start()'")
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:
+            loop = None
+        if loop is not self._loop:
+            # Futures, timers and the SEQ table belong to one loop; from another thread use
+            # SyncGimbal (or asyncio.run_coroutine_threadsafe).
+            raise RuntimeError("Gimbal methods must be called on the event loop the client was started on")
 
     # -- receive path (event loop) ------------------------------------------------------------
 
