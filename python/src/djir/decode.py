@@ -31,9 +31,12 @@ STATS_KEYS = (
     "bad_lines",
 )
 
-_CANDUMP = re.compile(r"^\(\d+(?:\.\d+)?\)\s+\S+\s+(\S+)$")
-_FRAME = re.compile(r"^([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]*)$")
-_HEX = re.compile(r"^[0-9A-Fa-f\s]+$")
+# ASCII only (re.ASCII): \d is 0-9 and \s is space, tab, CR, LF, VT, FF, exactly what the
+# C driver's isdigit/isspace accept, so a Unicode digit or space is a bad_line in both.
+_CANDUMP = re.compile(r"^\(\d+(?:\.\d+)?\)\s+\S+\s+(\S+)$", re.ASCII)
+_FRAME = re.compile(r"^([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]*)$", re.ASCII)
+_HEX = re.compile(r"^[0-9A-Fa-f\s]+$", re.ASCII)
+_SPACE = " \t\r\n\v\f"
 _OUR_IDS = (GIMBAL_TX_ID, HOST_TX_ID)
 
 
@@ -56,7 +59,7 @@ class DecodeDriver:
 
     def feed_line(self, line: str) -> list[dict[str, Any]]:
         self._lineno += 1
-        text = line.strip()
+        text = line.strip(_SPACE)
         if not text or text.startswith("#"):
             return []
         m = _CANDUMP.match(text)
@@ -71,7 +74,7 @@ class DecodeDriver:
                 return [{"error": "foreign_id", "can_id": can_id}]
             return self._feed(can_id, bytes.fromhex(data_hex))
         if m is None and _HEX.match(text):
-            digits = "".join(text.split())
+            digits = "".join(text.split())  # only ASCII whitespace can be in it here
             if len(digits) % 2 == 0:
                 return self._feed(None, bytes.fromhex(digits))
         return self._bad_line()

@@ -81,3 +81,14 @@ def test_max_len_option_is_range_checked() -> None:
     proc = run(["--max-len", "2000"], stdin="")
     assert proc.returncode == 2
     assert "--max-len" in proc.stderr
+
+
+def test_lines_end_at_lf_only(tmp_path: Path) -> None:
+    # Text mode split "AA1A\rxx" into two lines (universal newlines); the C driver reads
+    # one line, which is not valid hex.
+    log = tmp_path / "cr.log"
+    log.write_bytes(b"aa1a\rxx\n")
+    proc = run([str(log), "--stats"])
+    out = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert out[0] == {"error": "bad_line", "line": 1}
+    assert out[-1]["stats"]["bad_lines"] == 1 and out[-1]["stats"]["truncated"] == 0

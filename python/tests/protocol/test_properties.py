@@ -416,3 +416,19 @@ def test_driver_output_does_not_depend_on_line_or_frame_boundaries(
     base = dict(one_line[-1]["stats"])
     base.pop("foreign_frames")
     assert stats == base
+
+
+line_parts = st.sampled_from(
+    ["(1700000000.000000) can0 ", "222#", "223#", "426#", "00000222#", "AA", "aa1a", " ", "#", "x", "0e", "ff"]
+)
+
+
+@given(st.lists(st.one_of(st.text(max_size=30), st.lists(line_parts, max_size=6).map("".join)), max_size=25))
+def test_driver_never_raises_on_arbitrary_lines(lines: list[str]) -> None:
+    out = list(decode_lines(lines, stats=True))
+    objs = [json.loads(line) for line in out]
+    assert all(line.isascii() for line in out)
+    stats = objs[-1]["stats"]
+    assert stats["bad_lines"] == sum(o.get("error") == "bad_line" for o in objs)
+    assert stats["foreign_frames"] == sum(o.get("error") == "foreign_id" for o in objs)
+    assert stats["packets"] == sum("seq" in o for o in objs)

@@ -160,3 +160,13 @@ def test_unknown_enum_values_are_limited_to_the_field_width() -> None:
     assert info.value.field == "roll_mode"
     assert c.FollowFunction(roll_mode=7).value == b"\x38"
     assert reply_from_fields("position_control", {"return_code": "unknown_0xfe"}).encode() == b"\xfe"
+
+
+def test_driver_accepts_ascii_digits_and_spaces_only() -> None:
+    # \d and \s matched Unicode digits and spaces, so a candump line with Arabic-Indic digits was decoded
+    # here while the C driver (isdigit/isspace) calls it a bad line.
+    from djir.decode import decode_lines
+
+    lines = ["(\u0661\u0667) can0 222#AA", "aa\u2003bb", "\u00a0aa1a"]
+    out = list(decode_lines(lines))
+    assert out == [f'{{"error":"bad_line","line":{n}}}' for n in (1, 2, 3)]

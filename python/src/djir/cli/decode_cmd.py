@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from typing import TextIO
+from typing import BinaryIO
 
 import click
 
@@ -13,8 +13,9 @@ from ..protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
 
 
 @click.command("decode")
-# errors="replace": a binary or mis-encoded line becomes a bad_line, not a crash.
-@click.argument("source", type=click.File("r", encoding="utf-8", errors="replace"), default="-")
+# Read bytes and split on LF only, as the C driver does (text mode would also split on a
+# lone CR); a binary or mis-encoded line becomes a bad_line, not a crash.
+@click.argument("source", type=click.File("rb"), default="-")
 @click.option("--stats", is_flag=True, help='End with a {"stats": ...} line of counters.')
 @click.option(
     "--max-len",
@@ -23,7 +24,7 @@ from ..protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
     show_default=True,
     help="Longest packet accepted by the reassembler.",
 )
-def decode_cmd(source: TextIO, stats: bool, max_len: int) -> None:
+def decode_cmd(source: BinaryIO, stats: bool, max_len: int) -> None:
     """Decode SOURCE (a file, or - for stdin) and print one JSON object per line.
 
     Input lines may be candump log lines, bare ID#HEX frames, or hex bytes. The output
@@ -32,9 +33,10 @@ def decode_cmd(source: TextIO, stats: bool, max_len: int) -> None:
     out = sys.stdout
     # Reading a live pipe (candump | djir decode), print each line as it is decoded; a
     # file is written in buffered blocks, which is several times faster on big logs.
-    live = source is sys.stdin or getattr(source, "name", None) in ("<stdin>", "-")
+    live = getattr(source, "name", None) in ("<stdin>", "-") or source is sys.stdin.buffer
+    lines = (raw.decode("utf-8", errors="replace") for raw in source)
     try:
-        for line in decode_lines(source, stats=stats, max_len=max_len):
+        for line in decode_lines(lines, stats=stats, max_len=max_len):
             out.write(line + "\n")
             if live:
                 out.flush()
