@@ -1030,6 +1030,11 @@ def stream_vectors() -> list[Vector]:
             ],
         ),
         (
+            "ASCII only: a CR inside a line, Unicode digits and spaces are bad lines",
+            "derived",
+            ["aa1a\rxx", "(\u0661\u0667) can0 222#AA", "aa\u2003bb", "\t" + pos.hex() + " \r"],
+        ),
+        (
             "hex, 0x223 and 0x222 streams flushed in order of first use",
             "derived",
             [pos[:20].hex(), *frames(GIMBAL, angles_latest[:15]), *frames(HOST, speed[:13])],
