@@ -13,7 +13,7 @@ from emu import virtual_emulator
 
 from djir import AngleLimits, Gimbal, GimbalRejectedError, Stiffness
 from djir.client import AutoTuneProgress
-from djir.emulator import Emulator
+from djir.emulator import Emulator, Faults
 from djir.protocol import AutoTuneStatus, ParameterPush, ReplyLayout
 from djir.protocol.commands import (
     AutoTuneState,
@@ -274,6 +274,27 @@ async def test_speed_stream_released_on_cancellation(pair: tuple[Gimbal, Emulato
         await task
     st = emu.state
     assert not st.speed_control and st.velocity.yaw == 0.0
+
+
+async def test_release_survives_a_second_cancellation(channel: str) -> None:
+    with virtual_emulator(channel) as emu:
+        async with Gimbal.connect("virtual", channel) as g:
+
+            async def control() -> None:
+                async with g.speed_stream() as s:
+                    s.set(yaw=-30.0)
+                    await asyncio.sleep(10)
+
+            task = asyncio.ensure_future(control())
+            await wait_for(lambda: emu.state.speed_control)
+            emu.configure(faults=Faults(delay=1.0, delay_s=0.1))  # slow acknowledgements
+            task.cancel()
+            await asyncio.sleep(0.02)  # now inside the release, waiting for the zero-speed ack
+            task.cancel()
+            with pytest.raises(asyncio.CancelledError):
+                await task
+            await wait_for(lambda: not emu.state.speed_control, timeout=1.0)
+            assert emu.state.velocity.yaw == 0.0
 
 
 async def test_speed_stream_rejects_bad_values(pair: tuple[Gimbal, Emulator]) -> None:

@@ -28,8 +28,6 @@ def test_same_methods_and_signatures_as_gimbal() -> None:
     missing = set(asy) - set(syn)
     assert not missing, f"SyncGimbal lacks {sorted(missing)}"
     for name in asy:
-        if name == "connect":
-            continue
         a = [(p.name, p.kind, p.default) for p in asy[name].parameters.values()]
         s = [(p.name, p.kind, p.default) for p in syn[name].parameters.values()]
         assert a == s, name

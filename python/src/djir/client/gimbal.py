@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import collections
+import logging
 import threading
 import time
 from collections.abc import Awaitable, Callable, Generator
@@ -111,6 +112,8 @@ from .subscriptions import Dispatcher, PushCallback, PushSubscription
 
 __all__ = ["Gimbal", "USER_PARAM_IDS", "DEFAULT_TIMEOUT", "DEFAULT_READ_RETRY"]
 
+log = logging.getLogger("djir.client")
+
 R = TypeVar("R", bound=Reply)
 P = TypeVar("P", bound=Push)
 
@@ -166,6 +169,8 @@ class Gimbal:
         self._transactions = Transactions(self._transport.send_packet)
         self._dispatcher = Dispatcher()
         self._streams: set[SpeedStream | FocusStream] = set()
+        #: Tasks that must finish even if their caller is cancelled (speed releases).
+        self._background: set[asyncio.Future[None]] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
         self._started = False
         self._closed = False
@@ -178,6 +183,8 @@ class Gimbal:
         self.pushes_received = 0
         #: Packets on 0x222 that were neither a known push nor a reply.
         self.other_packets = 0
+        #: Packets whose handling raised (a bug: logged on logger ``djir.client``).
+        self.receive_errors = 0
 
     # -- construction and life cycle -----------------------------------------------------------
 
@@ -191,6 +198,8 @@ class Gimbal:
         timeout: float = DEFAULT_TIMEOUT,
         read_retry: RetryPolicy = DEFAULT_READ_RETRY,
         write_retry: RetryPolicy | None = None,
+        release_retry: RetryPolicy | None = None,
+        set_filters: bool = True,
         check: bool = True,
         **bus_kwargs: Any,
     ) -> _Connecting:
@@ -210,9 +219,11 @@ class Gimbal:
                     timeout=timeout,
                     read_retry=read_retry,
                     write_retry=write_retry,
+                    release_retry=release_retry,
                     interface=interface,
                     channel=channel,
                     owns_bus=True,
+                    set_filters=set_filters,
                 )
             except BaseException:
                 bus.shutdown()
@@ -292,6 +303,8 @@ class Gimbal:
                 await stream.stop()
             except DjirError:
                 pass  # the bus may be gone; the gimbal's fail-safe takes over
+        if self._background:  # releases whose callers were cancelled
+            await asyncio.gather(*self._background, return_exceptions=True)
         closed = ClientClosedError("the client was closed")
         self._transactions.fail_all(self._failed or closed)
         await self._dispatcher.close(self._failed)
@@ -340,6 +353,7 @@ class Gimbal:
                 "pushes_received": self.pushes_received,
                 "other_packets": self.other_packets,
                 "callback_errors": self._dispatcher.callback_errors,
+                "receive_errors": self.receive_errors,
             },
         }
 
@@ -367,22 +381,28 @@ class Gimbal:
 
     def _on_packets(self, packets: list[Packet]) -> None:
         for packet in packets:
-            if packet.is_reply:
-                self._transactions.feed_reply(packet)
-                continue
-            d = decode(packet)
-            msg = d.message
-            if isinstance(msg, Push):
-                self.pushes_received += 1
-                if isinstance(msg, ParameterPush):
-                    self.state._update_from_push(msg, time.monotonic())
-                elif isinstance(msg, AutoTuneStatus):
-                    self.state.auto_tune = Sample(
-                        AutoTuneProgress(msg.status, msg.progress, msg.error_code), time.monotonic(), "push"
-                    )
-                self._dispatcher.dispatch(msg)
-            else:
-                self.other_packets += 1
+            try:
+                self._on_packet(packet)
+            except Exception:  # a bug here must not take the rest of the batch with it
+                self.receive_errors += 1
+                log.exception("djir client: failed to handle packet %r", packet)
+
+    def _on_packet(self, packet: Packet) -> None:
+        if packet.is_reply:
+            self._transactions.feed_reply(packet)
+            return
+        msg = decode(packet).message
+        if isinstance(msg, Push):
+            self.pushes_received += 1
+            if isinstance(msg, ParameterPush):
+                self.state._update_from_push(msg, time.monotonic())
+            elif isinstance(msg, AutoTuneStatus):
+                self.state.auto_tune = Sample(
+                    AutoTuneProgress(msg.status, msg.progress, msg.error_code), time.monotonic(), "push"
+                )
+            self._dispatcher.dispatch(msg)
+        else:
+            self.other_packets += 1
 
     def _on_transport_error(self, err: TransportError) -> None:
         if self._closed or self._failed is not None:

@@ -92,6 +92,7 @@ class _Stream:
     async def start(self) -> None:
         if self._task is not None:
             raise RuntimeError("stream already started")
+        self._check()  # a stopped stream stays stopped: it must not take control again
         self._gimbal._check_usable()
         rival = next((st for st in self._gimbal._streams if type(st) is type(self) and st.running), None)
         if rival is not None:
@@ -197,16 +198,25 @@ class SpeedStream(_Stream):
         if self._closed:
             return
         self._closed = True
+        # Shielded, and owned by the client: a further cancellation of the caller must not
+        # leave the gimbal without its zero speed and release (close() waits for them).
+        task = asyncio.ensure_future(self._stop_and_release())
+        self._gimbal._background.add(task)
+        task.add_done_callback(self._release_done)
+        await asyncio.shield(task)
+
+    def _release_done(self, task: asyncio.Future[None]) -> None:
+        self._gimbal._background.discard(task)
+        if not task.cancelled():
+            task.exception()  # retrieved: a caller that was cancelled meanwhile cannot
+
+    async def _stop_and_release(self) -> None:
         await self._stop_task()
         if self._error is not None:
             raise self._error
         g = self._gimbal
         zero = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=self.ignore_focal_length)
         release = SpeedControl(0.0, 0.0, 0.0, take_control=False, ignore_focal_length=self.ignore_focal_length)
-        # Shield: a second cancellation must not leave the gimbal without its release.
-        await asyncio.shield(self._release(g, zero, release))
-
-    async def _release(self, g: Gimbal, zero: SpeedControl, release: SpeedControl) -> None:
         for cmd in (zero, release):
             reply = await g._transactions.request(cmd, g.timeout, g.release_retry)
             if not reply.ok:

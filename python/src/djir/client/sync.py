@@ -132,6 +132,8 @@ class SyncGimbal:
         timeout: float = DEFAULT_TIMEOUT,
         read_retry: RetryPolicy = DEFAULT_READ_RETRY,
         write_retry: RetryPolicy | None = None,
+        release_retry: RetryPolicy | None = None,
+        set_filters: bool = True,
         check: bool = True,
         **bus_kwargs: Any,
     ) -> SyncGimbal:
@@ -148,6 +150,8 @@ class SyncGimbal:
                         timeout=timeout,
                         read_retry=read_retry,
                         write_retry=write_retry,
+                        release_retry=release_retry,
+                        set_filters=set_filters,
                         check=check,
                         **bus_kwargs,
                     )
