@@ -73,6 +73,7 @@ typedef struct djir_stream {
     uint16_t max_len;      /**< longest packet accepted, 17..1023 */
     uint16_t head;         /**< start of buffered bytes */
     uint16_t tail;         /**< end of buffered bytes */
+    uint16_t need;         /**< buffered bytes at which the next decision falls (0: rescan) */
     uint8_t header_ok;     /**< candidate at head passed its CRC16 */
     uint32_t skip_run;     /**< non-SOF bytes discarded, not yet reported */
     djir_stream_stats_t stats;

@@ -29,6 +29,7 @@ void djir_stream_reset(djir_stream_t *s)
         s->tail = 0;
         s->header_ok = 0;
         s->skip_run = 0;
+        s->need = 0;
     }
 }
 
@@ -137,6 +138,28 @@ static int scan_buffer(djir_stream_t *s, djir_stream_event_t *ev)
     return 0;
 }
 
+/* The next decision point of the candidate buffered at head (scan_buffer said NEED_MORE). */
+static uint16_t next_need(const djir_stream_t *s)
+{
+    size_t avail = (size_t)(s->tail - s->head);
+    if (avail < 3u) {
+        return 3u;
+    }
+    return (uint16_t)(s->header_ok ? length_field(s->buf + s->head) : DJIR_HEADER_LEN);
+}
+
+/* Append n input bytes to the buffered candidate, compacting first when it would not fit. */
+static void append(djir_stream_t *s, const uint8_t *data, size_t n)
+{
+    if ((size_t)s->head + s->need > s->max_len) {
+        memmove(s->buf, s->buf + s->head, (size_t)(s->tail - s->head));
+        s->tail = (uint16_t)(s->tail - s->head);
+        s->head = 0;
+    }
+    memcpy(s->buf + s->tail, data, n);
+    s->tail = (uint16_t)(s->tail + n);
+}
+
 size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev)
 {
     size_t consumed = 0;
@@ -149,16 +172,32 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
         len = 0;
     }
     for (;;) {
-        size_t want;
-        size_t n;
+        if (s->need != 0u) {
+            /* A candidate is buffered and waits for s->need bytes (the common case while a
+               packet arrives in 8-byte CAN frames): append up to that point, no rescan. */
+            size_t room = (size_t)s->need - (size_t)(s->tail - s->head);
+            size_t n = len - consumed < room ? len - consumed : room;
+            if (n > 0u) {
+                append(s, data + consumed, n);
+                consumed += n;
+            }
+            if (n < room) {
+                return consumed; /* all input used, still waiting */
+            }
+            s->need = 0;
+        }
         if (scan_buffer(s, ev)) {
             return consumed;
+        }
+        if (s->tail > s->head) {
+            s->need = next_need(s);
+            continue;
         }
         if (consumed == len) {
             ev->kind = DJIR_EV_NONE;
             return consumed;
         }
-        if (s->head == s->tail) {
+        {
             /* Nothing buffered: hunt and decide on the caller's bytes directly. */
             const uint8_t *b = data + consumed;
             size_t avail = len - consumed;
@@ -167,7 +206,6 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
                 const uint8_t *p = (const uint8_t *)memchr(b, DJIR_SOF, avail);
                 if (p == NULL) {
                     s->skip_run += (uint32_t)avail;
-                    ev->kind = DJIR_EV_NONE;
                     return len;
                 }
                 s->skip_run += (uint32_t)(p - b);
@@ -182,29 +220,13 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             if (drop != NEED_MORE) {
                 return consumed + drop;
             }
-        } else if (s->head > 0u) {
-            memmove(s->buf, s->buf + s->head, (size_t)(s->tail - s->head));
-            s->tail = (uint16_t)(s->tail - s->head);
+            /* Not enough for the next decision: all of it is the start of a candidate. */
+            memcpy(s->buf, b, avail);
             s->head = 0;
+            s->tail = (uint16_t)avail;
+            s->need = next_need(s);
+            return len;
         }
-        /* Buffer the candidate (it starts with SOF) up to the next decision point. */
-        if (s->tail < 3u) {
-            want = 3u;
-        } else {
-            want = length_field(s->buf);
-        }
-        if (s->tail == 0u) {
-            /* First bytes of a candidate: take everything up to its end, if we know it. */
-            size_t avail = len - consumed;
-            want = avail >= 3u ? length_field(data + consumed) : 3u;
-        }
-        n = want - s->tail;
-        if (n > len - consumed) {
-            n = len - consumed;
-        }
-        memcpy(s->buf + s->tail, data + consumed, n);
-        s->tail = (uint16_t)(s->tail + n);
-        consumed += n;
     }
 }
 
@@ -215,6 +237,7 @@ int djir_stream_flush(djir_stream_t *s, djir_stream_event_t *ev)
     }
     ev->kind = DJIR_EV_NONE;
     ev->nbytes = 0;
+    s->need = 0;
     if (scan_buffer(s, ev)) {
         return 1;
     }

@@ -550,10 +550,10 @@ static void feed_bytes(dd_driver_t *d, int can_id, const uint8_t *data, size_t l
     }
 }
 
-/* Python's str.isspace() for ASCII (what str.strip() and \s use). */
+/* ASCII whitespace: space, tab, LF, VT, FF, CR (vectors/README.md, "Input"). */
 static int is_space(char c)
 {
-    return c == ' ' || (c >= '\t' && c <= '\r') || (c >= '\x1c' && c <= '\x1f');
+    return c == ' ' || (c >= '\t' && c <= '\r');
 }
 
 static int is_hex(char c)
@@ -795,11 +795,8 @@ void dd_run(dd_driver_t *d, const char *input, size_t len, int stats)
     size_t start = 0;
     size_t i = 0;
     while (i < len) {
-        if (input[i] == '\n' || input[i] == '\r') {
+        if (input[i] == '\n') { /* lines end at LF only; a lone CR is whitespace */
             dd_feed_line(d, input + start, i - start);
-            if (input[i] == '\r' && i + 1 < len && input[i + 1] == '\n') {
-                i++;
-            }
             i++;
             start = i;
         } else {

@@ -60,17 +60,11 @@ int main(int argc, char **argv)
     dd_init(&driver, (uint16_t)max_len, write_line, stdout);
     for (;;) {
         int c = getc(in);
-        if (c == EOF || c == '\n' || c == '\r') {
+        if (c == EOF || c == '\n') { /* lines end at LF only */
             if (c != EOF || len > 0) {
                 dd_feed_line(&driver, buf, len);
             }
             len = 0;
-            if (c == '\r') {
-                int next = getc(in);
-                if (next != '\n' && next != EOF) {
-                    ungetc(next, in);
-                }
-            }
             if (c == EOF) {
                 break;
             }

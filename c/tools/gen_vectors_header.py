@@ -29,10 +29,12 @@ def cstr(s: str) -> str:
             out.append('\\"')
         elif ch == "\n":
             out.append("\\n")
+        elif ch == "?":
+            out.append("\\?")  # no trigraphs
         elif 32 <= o < 127:
             out.append(ch)
         else:
-            out.append("\\%03o" % o if o < 256 else "?")
+            out.append("".join("\\%03o" % b for b in ch.encode("utf-8")))
     return '"' + "".join(out) + '"'
 
 
