@@ -324,6 +324,12 @@ class Gimbal:
     def closed(self) -> bool:
         return self._closed
 
+    def __repr__(self) -> str:
+        status = "closed" if self._closed else "failed" if self._failed else "open" if self._started else "not started"
+        version = f" firmware {self.version}" if self.version is not None else ""
+        layout = f" {self.reply_layout.value} layout" if self.reply_layout is not None else ""
+        return f"<Gimbal {self.interface} {self.channel!r}{version}{layout}, {status}>"
+
     @property
     def reply_layout(self) -> ReplyLayout | None:
         """The reply layout the gimbal uses (``LATEST`` since firmware 2.2.0.5, ``LEGACY``

@@ -206,6 +206,9 @@ class SyncGimbal:
     def closed(self) -> bool:
         return self._closed
 
+    def __repr__(self) -> str:
+        return "<Sync" + repr(self._g)[1:]
+
     @property
     def state(self) -> GimbalState:
         return self._g.state
