@@ -31,12 +31,15 @@ STATS_KEYS = (
     "bad_lines",
 )
 
-# ASCII only (re.ASCII): \d is 0-9 and \s is space, tab, CR, LF, VT, FF, exactly what the
-# C driver's isdigit/isspace accept, so a Unicode digit or space is a bad_line in both.
-_CANDUMP = re.compile(r"^\(\d+(?:\.\d+)?\)\s+\S+\s+(\S+)$", re.ASCII)
-_FRAME = re.compile(r"^([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]*)$", re.ASCII)
-_HEX = re.compile(r"^[0-9A-Fa-f\s]+$", re.ASCII)
-_SPACE = " \t\r\n\v\f"
+# Whitespace is ASCII space, TAB, LF, VT, FF and CR; digits are 0-9: exactly the C
+# driver's is_space/is_digit, so a Unicode digit or space is a bad_line in both.
+_WS = " \t\n\v\f\r"
+_S = r"[ \t\n\v\f\r]"
+_NS = r"[^ \t\n\v\f\r]"
+_CANDUMP = re.compile(rf"\([0-9]+(?:\.[0-9]+)?\){_S}+{_NS}+{_S}+({_NS}+)\Z")
+_FRAME = re.compile(r"([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]*)\Z")
+_HEX = re.compile(rf"(?:[0-9A-Fa-f]|{_S})+\Z")
+_NOT_HEX_DIGIT = re.compile(r"[^0-9A-Fa-f]")
 _OUR_IDS = (GIMBAL_TX_ID, HOST_TX_ID)
 
 
@@ -59,7 +62,7 @@ class DecodeDriver:
 
     def feed_line(self, line: str) -> list[dict[str, Any]]:
         self._lineno += 1
-        text = line.strip(_SPACE)
+        text = line.strip(_WS)
         if not text or text.startswith("#"):
             return []
         m = _CANDUMP.match(text)
@@ -74,7 +77,7 @@ class DecodeDriver:
                 return [{"error": "foreign_id", "can_id": can_id}]
             return self._feed(can_id, bytes.fromhex(data_hex))
         if m is None and _HEX.match(text):
-            digits = "".join(text.split())  # only ASCII whitespace can be in it here
+            digits = _NOT_HEX_DIGIT.sub("", text)
             if len(digits) % 2 == 0:
                 return self._feed(None, bytes.fromhex(digits))
         return self._bad_line()
@@ -141,11 +144,23 @@ class DecodeDriver:
 
 
 def decode_lines(lines: Iterable[str], *, stats: bool = False, max_len: int = MAX_PACKET_LEN) -> Iterator[str]:
-    """Run the driver over ``lines``; yield output lines (without newlines)."""
+    """Run the driver over ``lines``; yield output lines (without newlines).
+
+    Lines end at LF only (a CR is whitespace): an item holding an LF is split there, as
+    reading a file would, so a list of strings and a file with the same text give the same
+    output.
+    """
     driver = DecodeDriver(max_len)
-    for line in lines:
-        for obj in driver.feed_line(line):
-            yield dumps(obj)
+    for item in lines:
+        if "\n" in item:
+            parts = item.split("\n")
+            if parts[-1] == "":
+                parts.pop()
+        else:
+            parts = [item]
+        for line in parts:
+            for obj in driver.feed_line(line):
+                yield dumps(obj)
     for obj in driver.finish():
         yield dumps(obj)
     if stats:

@@ -84,10 +84,10 @@ def test_max_len_option_is_range_checked() -> None:
 
 
 def test_lines_end_at_lf_only(tmp_path: Path) -> None:
-    # Text mode split "AA1A\rxx" into two lines (universal newlines); the C driver reads
-    # one line, which is not valid hex.
+    # Text mode split "aa1a\rxx" into two lines (universal newlines); the C driver reads
+    # one line (a CR is whitespace), which is not valid hex.
     log = tmp_path / "cr.log"
-    log.write_bytes(b"aa1a\rxx\n")
+    log.write_bytes(b"aa1a\rxx\r\n\n")
     proc = run([str(log), "--stats"])
     out = [json.loads(line) for line in proc.stdout.splitlines()]
     assert out[0] == {"error": "bad_line", "line": 1}

@@ -170,3 +170,6 @@ def test_driver_accepts_ascii_digits_and_spaces_only() -> None:
     lines = ["(\u0661\u0667) can0 222#AA", "aa\u2003bb", "\u00a0aa1a"]
     out = list(decode_lines(lines))
     assert out == [f'{{"error":"bad_line","line":{n}}}' for n in (1, 2, 3)]
+    # Whitespace is space, TAB, LF, VT, FF, CR; 0x1C..0x1F (str.isspace) is not.
+    assert list(decode_lines(["\v(1) can0 223#\t\r"])) == []
+    assert list(decode_lines(["\x1c(1) can0 223#"])) == ['{"error":"bad_line","line":1}']
