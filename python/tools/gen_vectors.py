@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import random
 import sys
+import zlib
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -36,6 +37,12 @@ GIMBAL = 0x222
 
 #: The document's section 3.3 sample (position control, yaw 3.2°, roll 4.8°, pitch 6.4°).
 DOC_SAMPLE = bytes.fromhex("aa1a0003000000002211a2420e0020003000400001147b4097be")
+
+
+def seq_for(name: str) -> int:
+    """A SEQ that depends only on the vector's name (in DJI's 0x0003..0xFFFD), so adding a
+    vector does not renumber all the others and the diff stays readable."""
+    return zlib.crc32(name.encode()) % 0xFFFB + 3
 
 
 class Seq:
@@ -274,6 +281,12 @@ def command_cases() -> list[tuple[str, str, c.Command, int | None]]:
         ("get_user_params: table, follow, motor", "document", c.GetUserParams([0x00, 0x22, 0x23]), None),
         ("get_user_params: RS 5 push-pan/tilt IDs 0x14 0x15", "notes", c.GetUserParams([0x14, 0x15]), None),
         ("get_user_params: IDs 0x00 and 0xFF (edges)", "derived", c.GetUserParams([0x00, 0xFF]), None),
+        (
+            "get_user_params: 1005 IDs, the longest packet (1023 bytes)",
+            "derived",
+            c.GetUserParams([i % 256 for i in range(1005)]),
+            None,
+        ),
         # 0E/0C
         ("set_user_params: parameter table 0", "document", c.SetUserParams([c.ParameterTable(0)]), None),
         ("set_user_params: parameter table 2 (edge)", "document", c.SetUserParams([c.ParameterTable(2)]), None),
@@ -310,6 +323,12 @@ def command_cases() -> list[tuple[str, str, c.Command, int | None]]:
             "set_user_params: parameter table 3 (no name) is kept raw",
             "derived",
             c.SetUserParams([c.RawParam(0x00, b"\x03")]),
+            None,
+        ),
+        (
+            "set_user_params: a 255-byte value (LENGTH edge)",
+            "derived",
+            c.SetUserParams([c.RawParam(0x15, bytes(range(255)))]),
             None,
         ),
         (
@@ -600,19 +619,18 @@ def push_cases() -> list[tuple[str, str, c.Push]]:
 
 
 def packet_vectors() -> list[Vector]:
-    seq = Seq()
     out = [packet_vector("document 3.3 sample: position_control", "document", DOC_SAMPLE)]
     for name, source, cmd, cmd_type in command_cases():
-        out.append(packet_vector(f"command {name}", source, cmd_bytes(cmd, seq(), cmd_type)))
+        out.append(packet_vector(f"command {name}", source, cmd_bytes(cmd, seq_for(f"command {name}"), cmd_type)))
     for name, source, cmd, reply in reply_cases():
-        s = seq()
+        s = seq_for(f"reply {name}, latest layout")
         latest = reply_packet(cmd.CMD_SET, cmd.CMD_ID, reply, s, ReplyLayout.LATEST).encode()
         out.append(packet_vector(f"reply {name}, latest layout", "notes", latest))
-        s = seq()
+        s = seq_for(f"reply {name}, legacy layout")
         legacy = reply_packet(cmd.CMD_SET, cmd.CMD_ID, reply, s, ReplyLayout.LEGACY).encode()
         out.append(packet_vector(f"reply {name}, legacy layout", source, legacy, request=cmd_bytes(cmd, s)))
     for name, source, push in push_cases():
-        out.append(packet_vector(f"push {name}", source, cmd_bytes(push, seq(), 0x00)))
+        out.append(packet_vector(f"push {name}", source, cmd_bytes(push, seq_for(f"push {name}"), 0x00)))
     names = [v["name"] for v in out]
     assert len(names) == len(set(names)), "duplicate vector names"
     return out
@@ -775,7 +793,6 @@ def can_vectors(packets: Sequence[Vector]) -> list[Vector]:
     for v in packets:
         by_len.setdefault(len(v["hex"]) // 2, v)
     out: list[Vector] = []
-    seq = Seq(0x0100)
     for length in [*range(17, 65), 100, 127, 128, 255, 256, 512, 1022, 1023]:
         v = by_len.get(length)
         if v is not None:
@@ -786,7 +803,7 @@ def can_vectors(packets: Sequence[Vector]) -> list[Vector]:
         else:
             n = length - 18  # header 12 + CmdSet/CmdID 2 + CRC32 4
             ids = [i % 256 for i in range(n)]
-            raw = cmd_bytes(c.GetUserParams(ids), seq())
+            raw = cmd_bytes(c.GetUserParams(ids), seq_for(f"can {length}"))
             name = f"{length} bytes: get_user_params with {n} IDs"
             can_id = HOST
             source = "derived"
