@@ -432,3 +432,23 @@ def test_driver_never_raises_on_arbitrary_lines(lines: list[str]) -> None:
     assert stats["bad_lines"] == sum(o.get("error") == "bad_line" for o in objs)
     assert stats["foreign_frames"] == sum(o.get("error") == "foreign_id" for o in objs)
     assert stats["packets"] == sum("seq" in o for o in objs)
+
+
+@given(
+    st.binary(min_size=1, max_size=1007),
+    seqs,
+    u8,
+    u8,
+    st.integers(0, 0x3F),
+    st.binary(min_size=3, max_size=3),
+)
+def test_every_header_field_round_trips(
+    data: bytes, seq: int, cmd_type: int, enc: int, version: int, res: bytes
+) -> None:
+    packet = Packet(data=data, seq=seq, cmd_type=cmd_type, enc=enc, version=version, reserved=res)
+    raw = packet.encode()
+    assert len(raw) == 12 + len(data) + 4 == raw[1] | (raw[2] & 0x03) << 8
+    assert raw[2] >> 2 == version
+    assert decode_packet(raw) == packet
+    (got,) = Reassembler().feed(raw)
+    assert got == packet
