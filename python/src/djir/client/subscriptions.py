@@ -82,10 +82,14 @@ class PushSubscription(Generic[P]):
         return self._buf.popleft()
 
     async def get(self, timeout: float | None = None) -> P:
-        """The next push; ``asyncio.TimeoutError`` (built-in TimeoutError) after ``timeout``."""
+        """The next push; the built-in :class:`TimeoutError` after ``timeout`` seconds;
+        ``StopAsyncIteration`` once the subscription has ended."""
         if timeout is None:
             return await self.__anext__()
-        return await asyncio.wait_for(self.__anext__(), timeout)
+        try:
+            return await asyncio.wait_for(self.__anext__(), timeout)
+        except asyncio.TimeoutError:  # a distinct class before Python 3.11
+            raise TimeoutError(f"no push within {timeout} s") from None
 
     def close(self) -> None:
         """Stop receiving; a pending ``async for`` ends. Idempotent."""
