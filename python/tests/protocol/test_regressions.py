@@ -173,3 +173,23 @@ def test_driver_accepts_ascii_digits_and_spaces_only() -> None:
     # Whitespace is space, TAB, LF, VT, FF, CR; 0x1C..0x1F (str.isspace) is not.
     assert list(decode_lines(["\v(1) can0 223#\t\r"])) == []
     assert list(decode_lines(["\x1c(1) can0 223#"])) == ['{"error":"bad_line","line":1}']
+
+
+def test_a_huge_chunk_is_not_buffered_whole() -> None:
+    # feed() appended the whole input to its buffer before scanning: 20 MB in, 20 MB held.
+    import tracemalloc
+
+    from djir.protocol import Reassembler
+
+    packet = command_packet(PositionControl(yaw=1.0), 5).encode()
+    data = bytes(10_000_000) + packet + bytes(10_000_000)
+    r = Reassembler()
+    tracemalloc.start()
+    try:
+        events = r.feed(data)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 1_000_000
+    assert [e for e in events if isinstance(e, Packet)] == [decode_packet(packet)]
+    assert r.buffered == 0

@@ -28,6 +28,8 @@ __all__ = ["StreamError", "StreamStats", "Reassembler"]
 _SOF_BYTES = bytes([SOF])
 _HEADER = struct.Struct("<BHBB3sH")
 _U32 = struct.Struct("<I")
+#: Largest piece of input appended to the buffer at once (see Reassembler.feed).
+_SLICE = 4096
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,7 +85,20 @@ class Reassembler:
         return len(self._buf)
 
     def feed(self, data: bytes | bytearray | memoryview) -> list[Packet | StreamError]:
-        """Consume ``data``; return what it completed."""
+        """Consume ``data``; return what it completed.
+
+        Large inputs are taken in slices, so the internal buffer never holds more than
+        ``max_len`` plus one slice, however big ``data`` is.
+        """
+        if len(data) <= _SLICE:
+            return self._feed(data)
+        view = memoryview(data).cast("B")
+        out: list[Packet | StreamError] = []
+        for start in range(0, len(view), _SLICE):
+            out += self._feed(view[start : start + _SLICE])
+        return out
+
+    def _feed(self, data: bytes | bytearray | memoryview) -> list[Packet | StreamError]:
         buf = self._buf
         buf += data
         if len(buf) < self._need:
