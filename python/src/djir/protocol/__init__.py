@@ -10,7 +10,16 @@ from .commands import __all__ as _commands_all
 from .crc import crc16, crc32
 from .message import Decoded, ReplyLayout, command_packet, decode, reply_layout, reply_packet
 from .packet import Packet, decode_packet, encode_packet
-from .registry import BY_NAME, REGISTRY, CommandSpec, command_from_fields, decode_command, decode_reply, lookup
+from .registry import (
+    BY_NAME,
+    REGISTRY,
+    CommandSpec,
+    command_from_fields,
+    decode_command,
+    decode_reply,
+    lookup,
+    reply_from_fields,
+)
 from .segmentation import GIMBAL_TX_ID, HOST_TX_ID, FrameReceiver, segment
 from .stream import Reassembler, StreamError, StreamStats
 
@@ -31,6 +40,7 @@ __all__ = [
     "REGISTRY",
     "CommandSpec",
     "command_from_fields",
+    "reply_from_fields",
     "decode_command",
     "decode_reply",
     "lookup",
