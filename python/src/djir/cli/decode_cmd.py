@@ -27,8 +27,20 @@ from ..protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
 def decode_cmd(source: BinaryIO, stats: bool, max_len: int) -> None:
     """Decode SOURCE (a file, or - for stdin) and print one JSON object per line.
 
-    Input lines may be candump log lines, bare ID#HEX frames, or hex bytes. The output
-    format is specified in vectors/README.md.
+    Input lines may be candump log lines ("(1700000000.000000) can0 222#AA1A..."), bare
+    ID#HEX frames ("222#AA1A..."), or hex bytes of packets. Frames on 0x222/0x223 are
+    reassembled per ID; any other ID is reported as foreign.
+
+    Each packet prints can_id, seq, cmd_type, is_reply, enc, cmd_set, cmd_id, name,
+    layout, payload and fields (real units); legacy-layout replies are decoded by pairing
+    them with the command seen earlier with the same SEQ. Everything skipped prints an
+    {"error": ...} object. The exact format (shared with the C library's djir-decode) is
+    specified in vectors/README.md of the source tree.
+
+    \b
+    Examples:
+      candump -L can0 | djir decode
+      djir decode session.log --stats
     """
     out = sys.stdout
     # Reading a live pipe (candump | djir decode), print each line as it is decoded; a
