@@ -37,3 +37,5 @@ foreach(t test_api test_client test_internal test_vectors)
   target_compile_options(${t} PRIVATE ${DJIR_TEST_WARNINGS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
+# Generated vector strings can exceed C99's 4095-character minimum (gcc and clang take them).
+target_compile_options(test_vectors PRIVATE -Wno-overlength-strings)

@@ -550,7 +550,7 @@ static void feed_bytes(dd_driver_t *d, int can_id, const uint8_t *data, size_t l
     }
 }
 
-/* ASCII whitespace: space, tab, LF, VT, FF, CR (vectors/README.md, "Input"). */
+/* Whitespace (vectors/README.md, "Input"): space, TAB, LF, VT, FF and CR only. */
 static int is_space(char c)
 {
     return c == ' ' || (c >= '\t' && c <= '\r');

@@ -45,7 +45,7 @@ void dd_feed_line(dd_driver_t *d, const char *text, size_t len);
 void dd_finish(dd_driver_t *d);
 /** Print the {"stats":{...}} line. */
 void dd_stats(dd_driver_t *d);
-/** Split a whole input buffer into lines (at LF only; a CR is whitespace) and
+/** Split a whole input buffer into lines (lines end at LF only; a CR is whitespace) and
  *  feed them, then finish (and print stats when `stats` is set). */
 void dd_run(dd_driver_t *d, const char *input, size_t len, int stats);
 

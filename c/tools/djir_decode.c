@@ -60,7 +60,7 @@ int main(int argc, char **argv)
     dd_init(&driver, (uint16_t)max_len, write_line, stdout);
     for (;;) {
         int c = getc(in);
-        if (c == EOF || c == '\n') { /* lines end at LF only */
+        if (c == EOF || c == '\n') { /* lines end at LF only; a lone CR is whitespace */
             if (c != EOF || len > 0) {
                 dd_feed_line(&driver, buf, len);
             }
