@@ -9,14 +9,19 @@ from collections.abc import AsyncIterator
 
 import can
 import pytest
-from emu import virtual_emulator
+from emu import pty_emulator, virtual_emulator
 
 from djir import AngleLimits, Gimbal, GimbalRejectedError, Stiffness
 from djir.client import AutoTuneProgress
 from djir.emulator import Emulator, Faults
 from djir.protocol import AutoTuneStatus, ParameterPush, ReplyLayout
 from djir.protocol.commands import (
+    AngleQuery,
+    AnglesReply,
+    AngleType,
     AutoTuneState,
+    FocusSetPosition,
+    GetAngles,
     FocusCalibrationState,
     FollowFunction,
     FollowMode,
@@ -28,11 +33,22 @@ from djir.protocol.commands import (
 )
 
 
-@pytest.fixture(params=["latest", "legacy"])
+@pytest.fixture(
+    params=[("virtual", "latest"), ("virtual", "legacy"), ("slcan", "latest"), ("slcan", "legacy")],
+    ids=lambda p: "-".join(p),
+)
 async def pair(request: pytest.FixtureRequest, channel: str) -> AsyncIterator[tuple[Gimbal, Emulator]]:
-    with virtual_emulator(channel, layout=request.param) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
-            yield g, emu
+    """The emulator and a client on python-can's virtual bus, or on python-can's slcan
+    interface through the emulator's pseudo-terminal; in both reply layouts."""
+    interface, layout = request.param
+    if interface == "virtual":
+        with virtual_emulator(channel, layout=layout) as emu:
+            async with Gimbal.connect("virtual", channel) as g:
+                yield g, emu
+    else:
+        with pty_emulator(layout=layout) as emu:
+            async with Gimbal.connect("slcan", emu.pty_path) as g:
+                yield g, emu
 
 
 async def wait_for(pred: object, timeout: float = 1.0) -> None:
@@ -341,6 +357,29 @@ async def test_stopped_stream_hands_over_to_the_fail_safe(channel: str) -> None:
             await wait_for(lambda: not emu.state.speed_control, timeout=0.6)
             assert emu.state.velocity.yaw == 0.0
             s._closed = True  # nothing left to release
+
+
+async def test_raw_request_and_send(pair: tuple[Gimbal, Emulator]) -> None:
+    g, emu = pair
+    reply = await g.request(GetAngles(AngleQuery.JOINT))
+    assert isinstance(reply, AnglesReply) and reply.data_type == AngleType.JOINT
+    g.send(FocusSetPosition(position=77))
+    await wait_for(lambda: emu.state.focus.position == 77)
+    with pytest.raises(ValueError):
+        await g.request(FocusSetPosition(position=1))  # never answered: use send()
+
+
+async def test_stop_auto_tune(pair: tuple[Gimbal, Emulator]) -> None:
+    g, emu = pair
+    emu.configure(autotune_duration_s=30.0)
+    async with g.subscribe(AutoTuneStatus) as sub:
+        task = asyncio.ensure_future(g.auto_tune(timeout=0.3))
+        await sub.get(timeout=1.0)
+        assert emu.state.autotune.status == AutoTuneState.RUNNING
+        with pytest.raises(TimeoutError):  # CommandTimeoutError: it did not finish in 0.3 s
+            await task
+    assert emu.state.autotune.status != AutoTuneState.RUNNING  # the timeout sent stop
+    await g.stop_auto_tune()  # harmless when nothing runs
 
 
 async def test_one_shot_speed_and_release(pair: tuple[Gimbal, Emulator]) -> None:
