@@ -45,7 +45,11 @@ _OUR_IDS = (GIMBAL_TX_ID, HOST_TX_ID)
 
 def dumps(obj: dict[str, Any]) -> str:
     """Compact, ASCII, insertion-ordered: the exact text both drivers print."""
-    return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
+    return _ENCODER.encode(obj)
+
+
+# One encoder for every line (json.dumps with arguments builds a new one per call).
+_ENCODER = json.JSONEncoder(separators=(",", ":"), ensure_ascii=True)
 
 
 class DecodeDriver:
