@@ -4,6 +4,7 @@ reordered replies; heavy background traffic; the adapter disappearing mid-sessio
 from __future__ import annotations
 
 import asyncio
+import os
 import time
 
 import pytest
@@ -126,3 +127,15 @@ async def test_slcan_adapter_disappearing_mid_session(channel: str) -> None:
             assert ei.value.interface == "slcan" and ei.value.channel == emu.pty_path
             with pytest.raises(TransportError):
                 await g.get_attitude()
+
+
+async def test_garbled_slcan_lines_are_counted_and_survived() -> None:
+    """Serial noise between a USB-serial adapter and the host: python-can cannot parse the
+    line; that frame is lost, the session is not."""
+    with pty_emulator() as emu:
+        async with Gimbal.connect("slcan", emu.pty_path) as g:
+            await g.get_attitude()
+            os.write(emu.bus.fileno(), b"tZZZ80011223344556677\rt2228QQ\r")
+            await asyncio.sleep(0.05)
+            assert g.stats["transport"]["rx_errors"] == 2
+            assert isinstance(await g.get_attitude(), Angles)

@@ -31,6 +31,8 @@ __all__ = ["CanTransport", "TransportStats", "open_bus"]
 RECV_POLL_S = 0.05
 #: How long one frame may wait for room in the adapter's transmit queue.
 SEND_TIMEOUT_S = 0.2
+#: Unparseable frames in a row after which the adapter is considered broken.
+MAX_GARBLED_IN_A_ROW = 100
 
 
 def open_bus(interface: str, channel: object, bitrate: int | None = 1_000_000, **kwargs: Any) -> can.BusABC:
@@ -66,6 +68,8 @@ class TransportStats:
     foreign_frames: int = 0
     #: Bytes on 0x222 that did not form a valid packet (noise, corruption).
     stream_errors: int = 0
+    #: Frames the python-can interface could not parse (e.g. a garbled slcan line).
+    rx_errors: int = 0
 
     def as_dict(self) -> dict[str, int]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -186,9 +190,21 @@ class CanTransport:
         stats = self.stats
         bus = self.bus
         stop = self._stop
+        garbled_in_a_row = 0
         while not stop.is_set():
             try:
                 msg = bus.recv(timeout=RECV_POLL_S)
+            except (ValueError, IndexError) as exc:
+                # The interface could not parse what the adapter sent (a garbled slcan line
+                # after serial noise): lose that frame, keep the session, unless it never ends.
+                stats.rx_errors += 1
+                garbled_in_a_row += 1
+                if garbled_in_a_row < MAX_GARBLED_IN_A_ROW:
+                    continue
+                exc_text = f"{garbled_in_a_row} unreadable frames in a row, last: {type(exc).__name__}: {exc}"
+                self._failed = self._error(exc_text)
+                on_error(self._failed)
+                return
             except Exception as exc:
                 if stop.is_set():
                     return
@@ -196,6 +212,7 @@ class CanTransport:
                 self._failed = err
                 on_error(err)
                 return
+            garbled_in_a_row = 0
             if msg is None:
                 continue
             stats.frames_in += 1
