@@ -8,7 +8,7 @@ import sys
 import pytest
 
 
-@pytest.mark.parametrize("layout", ["latest", "legacy"])
+@pytest.mark.parametrize("layout", ["latest"])  # what `make demo` runs; legacy replies are covered elsewhere
 def test_demo_runs_the_scripted_session(layout: str) -> None:
     result = subprocess.run(
         [sys.executable, "-m", "djir.cli.main", "demo", "--layout", layout],
