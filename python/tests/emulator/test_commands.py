@@ -334,3 +334,17 @@ def test_camera_commands_fail_without_camera(can_channel: str, host: HostLink) -
         assert host.request(cam.CameraControl()).return_code == ReturnCode.EXECUTION_FAILED
         assert host.request(cam.GetCameraStatus()).return_code == ReturnCode.EXECUTION_FAILED
     bus.shutdown()
+
+
+def test_a_model_failure_is_answered_0xff_and_the_gimbal_lives_on(
+    emulator: Emulator, host: HostLink, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import djir.emulator.model as model
+
+    def broken(self: model.GimbalModel, cmd: object, now: float) -> object:
+        raise ZeroDivisionError("model bug")
+
+    monkeypatch.setitem(model._HANDLERS, g.ActiveTrack, broken)
+    assert host.request(g.ActiveTrack()).return_code == ReturnCode.UNDEFINED_ERROR
+    assert isinstance(emulator.error, ZeroDivisionError)
+    assert host.request(g.GetAngles()).ok

@@ -185,3 +185,13 @@ def test_recenter_and_selfie_move_the_model(emulator: Emulator, host: HostLink, 
     assert host.request(g.RecenterSelfieFollow(action=g.ModeAction.SELFIE)).ok
     virtual_clock.advance(1.0)
     assert not emulator.state.selfie and emulator.state.joint.yaw == pytest.approx(0.0)
+
+
+def test_absolute_yaw_stays_inside_pan_limits(emulator: Emulator, host: HostLink, virtual_clock: VirtualClock) -> None:
+    assert host.request(g.SetAngleLimits(yaw_max=170, yaw_min=170)).ok
+    assert host.request(g.PositionControl(yaw=160.0, time_for_action=0.0)).ok
+    assert host.request(g.PositionControl(yaw=-160.0, time_for_action=1.0)).ok  # short way: through the stop
+    virtual_clock.advance(0.5)
+    assert emulator.state.joint.yaw == pytest.approx(0.0)  # so it goes the long way round
+    virtual_clock.advance(0.5)
+    assert emulator.state.attitude.yaw == pytest.approx(-160.0)

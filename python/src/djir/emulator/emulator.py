@@ -383,6 +383,16 @@ class Emulator:
             if want_reply:
                 self._reply(cmd_set, cmd_id, StatusReply(rej.return_code), pkt.seq)
             return
+        except Exception as exc:  # a model bug: answer like firmware with an internal fault
+            self.error = exc
+            self._bump("execution_failures")
+            _log.exception("emulator: %s failed", spec.name)
+            self._say(
+                f"seq {pkt.seq:#06x} {key} {spec.name}: internal error ({exc})" + (" -> 0xff" if want_reply else "")
+            )
+            if want_reply:
+                self._reply(cmd_set, cmd_id, StatusReply(ReturnCode.UNDEFINED_ERROR), pkt.seq)
+            return
         answered = want_reply and reply is not None
         self._say(f"seq {pkt.seq:#06x} {key} {spec.name}: {note}" + ("" if answered else " (no reply)"))
         if answered:

@@ -377,7 +377,7 @@ class GimbalModel:
                     )
                 delta = value - att[axis]
                 if axis == "yaw":
-                    delta = wrap180(delta)
+                    delta = self._yaw_path(wrap180(delta))
                 target[axis] = self.joint[axis] + delta
             else:
                 target[axis] = self.joint[axis] + value
@@ -389,6 +389,14 @@ class GimbalModel:
         how = "absolute" if cmd.absolute else "incremental"
         where = ", ".join(f"{a} {end[a]:.1f}°" for a in moved)
         return StatusReply(), f"{how} move to {where} over {cmd.time_for_action:g} s"
+
+    def _yaw_path(self, delta: float) -> float:
+        """The shortest way round, unless the pan limits forbid it: then the way that stays
+        inside them (ours: a real gimbal cannot pass its own yaw stop)."""
+        lo, hi = self._axis_bounds("yaw")
+        j = self.joint["yaw"]
+        candidates = [d for d in (delta, delta - 360.0, delta + 360.0) if lo <= j + d <= hi]
+        return min(candidates, key=abs) if candidates else delta
 
     def _speed(self, cmd: g.SpeedControl, now: float) -> tuple[Reply | None, str]:
         if not cmd.take_control:
@@ -499,6 +507,8 @@ class GimbalModel:
 
     def _get_params(self, cmd: up.GetUserParams, now: float) -> tuple[Reply | None, str]:
         params = [up.parse_param(i, self.user_params[i]) for i in cmd.ids if i in self.user_params]
+        if len(up.encode_tlvs(params)) > 200:
+            raise Rejected(ReturnCode.EXECUTION_FAILED, "the requested parameters do not fit in one reply (200 bytes)")
         missing = [i for i in cmd.ids if i not in self.user_params]
         note = "read " + (", ".join(f"0x{p.id:02x}={p.value.hex()}" for p in params) or "nothing")
         if missing:
