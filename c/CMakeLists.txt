@@ -68,6 +68,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/djirConfigVersion.c
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/djirConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/djirConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)
+# Relocatable: the prefix is found from the .pc file's own location (cmake --install --prefix).
+file(RELATIVE_PATH DJIR_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
 configure_file(cmake/djir.pc.in ${CMAKE_CURRENT_BINARY_DIR}/djir.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/djir.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
