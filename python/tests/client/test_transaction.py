@@ -390,3 +390,16 @@ async def test_foreign_frames_reaching_the_reader_are_counted(channel: str) -> N
             await asyncio.sleep(0.02)
             assert g.stats["transport"]["foreign_frames"] == 3
             assert g.stats["transport"]["stream_errors"] == 0
+
+
+async def test_one_session_per_bus_object(peer: ScriptedPeer) -> None:
+    bus = can.Bus(interface="virtual", channel=peer.channel)
+    try:
+        async with Gimbal(bus) as g:
+            with pytest.raises(TransportError, match="already carries a djir session"):
+                Gimbal(bus)
+            assert (await g.get_attitude()).yaw == 10.5
+        async with Gimbal(bus) as g2:  # free again once the first one closed
+            assert (await g2.get_attitude()).yaw == 10.5
+    finally:
+        bus.shutdown()

@@ -13,6 +13,7 @@ never interleave on the wire, whichever thread sends.
 from __future__ import annotations
 
 import threading
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import Any
@@ -75,6 +76,10 @@ class TransportStats:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
+#: Buses carrying a live transport (one session per bus object).
+_IN_USE: weakref.WeakSet[can.BusABC] = weakref.WeakSet()
+_IN_USE_LOCK = threading.Lock()
+
 PacketSink = Callable[[list[Packet]], None]
 ErrorSink = Callable[[TransportError], None]
 
@@ -102,6 +107,16 @@ class CanTransport:
     ) -> None:
         if not 0 <= tx_id <= 0x7FF:
             raise FieldRangeError("tx_id", tx_id, "standard 11-bit ID 0x000..0x7FF")
+        with _IN_USE_LOCK:
+            if bus in _IN_USE:
+                # Two readers would each get only some of the frames, and two senders could
+                # interleave the frames of their packets.
+                raise TransportError(
+                    interface if interface is not None else _bus_interface(bus),
+                    channel if channel is not None else getattr(bus, "channel_info", None),
+                    "this bus object already carries a djir session; close it first, or open a second bus",
+                )
+            _IN_USE.add(bus)
         self.bus = bus
         self.interface = interface if interface is not None else _bus_interface(bus)
         self.channel = channel if channel is not None else getattr(bus, "channel_info", None)
@@ -121,6 +136,7 @@ class CanTransport:
                 bus.set_filters([{"can_id": rx_id, "can_mask": 0x7FF, "extended": False}])
                 self.hardware_filter = bool(getattr(bus, "_is_filtered", False))
             except Exception as exc:
+                self._release_bus()
                 raise self._error(f"cannot set the receive filter: {exc}") from exc
 
     # -- life cycle ---------------------------------------------------------------------------
@@ -146,11 +162,16 @@ class CanTransport:
         thread = self._thread
         if thread is not None and thread is not threading.current_thread():
             thread.join(timeout=max(2.0, 10 * RECV_POLL_S))
+        self._release_bus()
         if self.owns_bus:
             try:
                 self.bus.shutdown()
             except Exception:  # a vanished adapter may fail to shut down; nothing left to do
                 pass
+
+    def _release_bus(self) -> None:
+        with _IN_USE_LOCK:
+            _IN_USE.discard(self.bus)
 
     @property
     def closed(self) -> bool:
