@@ -348,3 +348,25 @@ def test_a_model_failure_is_answered_0xff_and_the_gimbal_lives_on(
     assert host.request(g.ActiveTrack()).return_code == ReturnCode.UNDEFINED_ERROR
     assert isinstance(emulator.error, ZeroDivisionError)
     assert host.request(g.GetAngles()).ok
+
+
+def test_noise_on_reported_angles_is_seeded(can_channel: str, host: HostLink) -> None:
+    import can
+
+    def readings(seed: int) -> list[float]:
+        bus = can.Bus(interface="virtual", channel=can_channel)
+        try:
+            with Emulator(bus, EmulatorConfig(noise_deg=0.5, seed=seed), VirtualClock()) as emu:
+                out = []
+                for _ in range(20):
+                    r = host.request(g.GetAngles())
+                    assert isinstance(r, g.AnglesReply)
+                    out.append(r.pitch)
+                assert emu.state.attitude.pitch == 0.0  # the model itself is still
+                return out
+        finally:
+            bus.shutdown()
+
+    a, b = readings(1), readings(1)
+    assert a == b and len(set(a)) > 3 and max(abs(x) for x in a) < 3.0
+    assert readings(2) != a
