@@ -1,4 +1,8 @@
 # Examples, built by default and run by the tests (python/tests/c/test_examples.py).
+add_executable(djir-quickstart quickstart.c)
+target_link_libraries(djir-quickstart PRIVATE djir)
+target_compile_options(djir-quickstart PRIVATE ${DJIR_WARNINGS})
+set_target_properties(djir-quickstart PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 if(UNIX)
   add_executable(djir-slcan slcan_gimbal.c)
   target_link_libraries(djir-slcan PRIVATE djir)

@@ -1,4 +1,5 @@
-# C tests. Tier 1 (test_api, test_client): black-box, public headers only. Tier 2
+# C tests (tests/test_api.c, tests/test_client.c, tests/test_internal.c, tests/test_vectors.c,
+# run by ctest in `make -C c test`). Tier 1 (test_api, test_client): black-box, public headers only. Tier 2
 # (test_internal): white-box invariants of the reassembler and table equivalence.
 # test_vectors: every vectors/*.json file, compiled in by tools/gen_vectors_header.py.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)

@@ -22,6 +22,7 @@ class CBuild:
     decode: Path
     slcan: Path
     socketcan: Path
+    quickstart: Path
 
 
 @pytest.fixture(scope="session")
@@ -42,4 +43,4 @@ def c_build() -> CBuild:
     if res.returncode != 0:
         pytest.fail(f"make -C c build failed:\n{res.stdout[-3000:]}\n{res.stderr[-3000:]}")
     build = C_DIR / "build"
-    return CBuild(build / "djir-decode", build / "djir-slcan", build / "djir-socketcan")
+    return CBuild(build / "djir-decode", build / "djir-slcan", build / "djir-socketcan", build / "djir-quickstart")

@@ -1,9 +1,13 @@
 """The C examples, built by the default C build, run as a user would run them.
 
-- ``djir-slcan``: against ``djir sim --pty`` (the emulator behind an slcan pseudo-terminal),
-  in both reply layouts, and against a gimbal that never answers;
-- ``djir-socketcan``: against the emulator on a vcan interface where the kernel has AF_CAN
-  (skipped with the reason otherwise), and its own report of a missing AF_CAN.
+- ``djir-quickstart`` (c/examples/quickstart.c): a client and an in-process gimbal
+  stand-in (docs/c.md walks through it);
+- ``djir-slcan`` (c/examples/slcan_gimbal.c with c/examples/gimbal_session.h): against
+  ``djir sim --pty`` (the emulator behind an slcan pseudo-terminal), in both reply
+  layouts, and against a gimbal that never answers;
+- ``djir-socketcan`` (c/examples/socketcan_gimbal.c): against the emulator on a vcan
+  interface where the kernel has AF_CAN (skipped with the reason otherwise), and its own
+  report of a missing AF_CAN.
 """
 
 from __future__ import annotations
@@ -38,6 +42,16 @@ def _check_session(out: str) -> None:
     # the emulated gimbal got there (within a degree)
     assert abs(yaw - 30.0) <= 1.0 and abs(roll) <= 1.0 and abs(pitch + 10.0) <= 1.0, out
     assert re.search(r"^stats: 4 replies, 0 timeouts", out, re.M), out
+
+
+def test_quickstart(c_build: CBuild) -> None:
+    res = subprocess.run([str(c_build.quickstart)], capture_output=True, text=True, timeout=30)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.splitlines()[:2] == [
+        "sent get_angles, SEQ 3, 3 CAN frames",
+        "attitude: yaw 30.0, roll -1.5, pitch 12.0 degrees",
+    ]
+    assert "pending requests: 0" in res.stdout
 
 
 @pytest.mark.parametrize("layout", ["latest", "legacy"])

@@ -1,5 +1,6 @@
 """libdjir installs and is usable the three ways c/README.md shows: find_package(djir),
-pkg-config, and copying the sources (c/tests/install_test.sh, which docs/c.md quotes)."""
+pkg-config, and copying the sources (c/tests/install_test.sh, which docs/c.md quotes, building
+the consumer project c/tests/consumer/CMakeLists.txt and c/tests/consumer/main.c)."""
 
 from __future__ import annotations
 
