@@ -82,3 +82,18 @@ def test_faults_from_the_command_line(sim_factory: Callable[..., Any]) -> None:
     finally:
         bus.shutdown()
     assert sim.stop() == 0
+
+
+def test_verbose_logs_pushes(sim_factory: Callable[..., Any]) -> None:
+    sim = sim_factory("--verbose", "--push-rate", "20")
+    bus = can.Bus(interface="slcan", channel=sim.path, sleep_after_open=0)
+    try:
+        host = HostLink(bus)
+        assert host.request(g.SetPush()).ok
+        host.poll(0.3)
+        assert host.request(g.AutoTune()).ok
+    finally:
+        bus.shutdown()
+    assert sim.stop() == 0
+    assert sum("push 0E/08: attitude yaw 0.0" in line for line in sim.lines) >= 3
+    assert any("push 0E/10: auto-tune running 0%" in line for line in sim.lines)

@@ -51,11 +51,11 @@ class _Log:
     def __init__(self, quiet: bool) -> None:
         self._lock = threading.Lock()
         self._t0 = time.monotonic()
-        self._quiet = quiet
+        self.quiet = quiet
         self._broken = False
 
     def __call__(self, line: str) -> None:
-        if self._quiet or self._broken:
+        if self.quiet or self._broken:
             return
         stamp = time.monotonic() - self._t0
         with self._lock:
@@ -101,6 +101,7 @@ class _Log:
 @click.option("--no-camera", is_flag=True, help="No camera connected: camera commands fail with 0x02.")
 @click.option("--duration", type=click.FloatRange(0.0, min_open=True), help="Stop after this many seconds.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only the pseudo-terminal path (with --pty), no log.")
+@click.option("-v", "--verbose", is_flag=True, help="Also log every parameter push.")
 @click.pass_context
 def sim_cmd(
     ctx: click.Context,
@@ -124,6 +125,7 @@ def sim_cmd(
     no_camera: bool,
     duration: float | None,
     quiet: bool,
+    verbose: bool,
 ) -> None:
     """Run a virtual DJI RS gimbal in the foreground until Ctrl-C (or SIGTERM).
 
@@ -178,7 +180,7 @@ def sim_cmd(
     for sig in (signal.SIGINT, signal.SIGTERM):
         previous[sig] = signal.signal(sig, on_signal)
     try:
-        emu = _run(config, use_pty, interface, channel, bitrate, handle_angles, duration, log, stop)
+        emu = _run(config, use_pty, interface, channel, bitrate, handle_angles, duration, log, stop, verbose)
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
@@ -199,6 +201,7 @@ def _run(
     duration: float | None,
     log: _Log,
     stop: threading.Event,
+    verbose: bool,
 ) -> Emulator:
     bus: can.BusABC
     if use_pty:
@@ -217,7 +220,7 @@ def _run(
         where = f"{interface} channel {channel}"
 
     emu = Emulator(bus, config, own_bus=True)
-    emu.add_listener(log)
+    emu.add_listener(log, details=verbose and not log.quiet)
     try:
         emu.start()
         if handle_angles is not None:

@@ -94,7 +94,7 @@ class Emulator:
         self._delayed: set[TimerHandle] = set()
         self._push_origin = 0.0
         self._push_k = 1
-        self._listeners: list[Callable[[str], None]] = []
+        self._listeners: list[tuple[Callable[[str], None], bool]] = []
         self.error: BaseException | None = None
         """The last exception the receive thread met (the bus went away, ...), if any."""
 
@@ -241,10 +241,11 @@ class Emulator:
         with self._lock:
             self._model.set_handle(self._clock.now(), yaw, roll, pitch)
 
-    def add_listener(self, listener: Callable[[str], None]) -> None:
-        """Call ``listener(line)`` with each human-readable log line (what ``djir sim`` prints)."""
+    def add_listener(self, listener: Callable[[str], None], *, details: bool = False) -> None:
+        """Call ``listener(line)`` with each human-readable log line (what ``djir sim``
+        prints). With ``details`` it also gets a line per parameter push."""
         with self._lock:
-            self._listeners.append(listener)
+            self._listeners.append((listener, details))
 
     # --- receiving --------------------------------------------------------------------
 
@@ -470,6 +471,12 @@ class Emulator:
             push = self._model.parameter_push()
             self._send_push(push)
             self._bump("pushes_sent")
+            if any(details for _, details in self._listeners):
+                self._say(
+                    f"push 0E/08: attitude yaw {push.yaw:.1f} roll {push.roll:.1f} pitch {push.pitch:.1f}, "
+                    f"joint yaw {push.joint_yaw:.1f} roll {push.joint_roll:.1f} pitch {push.joint_pitch:.1f}",
+                    detail=True,
+                )
             self._push_k += 1
             # A real-time clock that fell behind skips pushes rather than bursting them.
             now = self._clock.now()
@@ -505,6 +512,7 @@ class Emulator:
         push = self._model.autotune_push(self._clock.now())
         self._send_push(push)
         self._bump("autotune_pushes")
+        self._say(f"push 0E/10: auto-tune {push.status.name.lower()} {push.progress}%")
 
     def _restart_background(self) -> None:
         """Background frames: by ``t`` seconds after (re)start, ``floor(rate * t)`` frames of
@@ -654,9 +662,11 @@ class Emulator:
         with self._stats_lock:
             setattr(self._stats, name, getattr(self._stats, name) + n)
 
-    def _say(self, line: str) -> None:
-        _log.info("%s", line)
-        for listener in list(self._listeners):
+    def _say(self, line: str, *, detail: bool = False) -> None:
+        _log.log(logging.DEBUG if detail else logging.INFO, "%s", line)
+        for listener, details in list(self._listeners):
+            if detail and not details:
+                continue
             try:
                 listener(line)
             except Exception:  # pragma: no cover - a listener's bug is not the gimbal's
