@@ -23,6 +23,7 @@ from typing import Any
 import can
 
 from ..errors import DecodeError
+from ..protocol.commands import gimbal as g
 from ..protocol.commands._base import Command, Push, Reply, ReturnCode, StatusReply
 from ..protocol.message import ReplyLayout, command_packet, reply_packet
 from ..protocol.packet import CMD_TYPE_NO_REPLY, Packet
@@ -404,8 +405,6 @@ class Emulator:
         self._after_command(cmd, now)
 
     def _after_command(self, cmd: Command, now: float) -> None:
-        from ..protocol.commands import gimbal as g
-
         if isinstance(cmd, g.SetPush):
             self._schedule_push(restart=False)
         elif isinstance(cmd, g.AutoTune):
@@ -485,19 +484,17 @@ class Emulator:
             self._push_timer = self._clock.call_at(self._push_time(), self._on_push)
 
     def _schedule_autotune(self) -> None:
+        """While auto-tune runs: a 0E/10 push at ``start + k / autotune_push_hz``, and one
+        exactly at the end (the "done" push)."""
         if self._autotune_timer is not None:
             self._autotune_timer.cancel()
             self._autotune_timer = None
-        from ..protocol.commands import gimbal as g
-
         if self._model.autotune_status != g.AutoTuneState.RUNNING or not self._running:
             return
+        start, end = self._model.autotune_window()
         period = 1.0 / self._config.autotune_push_hz
-        end = self._model.next_event_time()
-        when = self._clock.now() + period
-        if end is not None and self._model.autotune_status == g.AutoTuneState.RUNNING:
-            when = min(when, self._model._autotune_start + self._config.autotune_duration_s)
-        self._autotune_timer = self._clock.call_at(when, self._on_autotune)
+        k = int((self._clock.now() - start) / period + 1e-9) + 1
+        self._autotune_timer = self._clock.call_at(min(start + k * period, end), self._on_autotune)
 
     def _on_autotune(self) -> None:
         with self._lock:

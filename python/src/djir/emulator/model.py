@@ -182,6 +182,10 @@ class GimbalModel:
     def _autotune_end(self) -> float:
         return self._autotune_start + self.config.autotune_duration_s
 
+    def autotune_window(self) -> tuple[float, float]:
+        """Start and end time of the current (or last) auto-tune run."""
+        return (self._autotune_start, self._autotune_end())
+
     def _stop_velocity(self) -> None:
         self.velocity = {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}
         self.motion = "idle"
