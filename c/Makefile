@@ -37,6 +37,7 @@ warnings:
 	    $$cc -std=$$std $(CFLAGS_STRICT) -D_DEFAULT_SOURCE -Iinclude -Itools -c $$f -o /dev/null || exit 1; \
 	  done; \
 	  $$cc -std=$$std $(CFLAGS_STRICT) -DDJIR_CRC_SMALL_TABLES=1 -Iinclude -c src/djir_crc.c -o /dev/null || exit 1; \
+	  $$cc -std=$$std $(CFLAGS_STRICT) -DDJIR_CRC_FAST=1 -Iinclude -c src/djir_crc.c -o /dev/null || exit 1; \
 	done; done
 
 ## The whole C suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang).

@@ -6,9 +6,11 @@
  * The init values are given before reflection; this reflected implementation starts both
  * from 0x3AA3 (starting from 0xC55C gives CRCs a gimbal silently drops).
  *
- * Table-driven. Define DJIR_CRC_SMALL_TABLES (to 1) when compiling djir_crc.c to use
- * 16-entry nibble tables (96 bytes of const data instead of 1536) at about twice the cost
- * per byte; results are identical.
+ * Table-driven. DJIR_CRC_SMALL_TABLES=1 selects 16-entry nibble tables (96 bytes of const
+ * data instead of 1536) at about twice the cost per byte; it is the default on ARMv6-M and
+ * ARMv8-M Baseline (Cortex-M0, M0+, M23), where flash is tightest; define it to 0 to get the
+ * 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (4.5 KiB) for
+ * about half the time per byte. Results are identical in every configuration.
  */
 #ifndef DJIR_CRC_H
 #define DJIR_CRC_H
@@ -17,6 +19,14 @@
 
 #ifdef __cplusplus
 extern "C" {
+#endif
+
+#ifndef DJIR_CRC_SMALL_TABLES
+#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_8M_BASE__)
+#define DJIR_CRC_SMALL_TABLES 1
+#else
+#define DJIR_CRC_SMALL_TABLES 0
+#endif
 #endif
 
 /** Reflected start value of the CRC16. */

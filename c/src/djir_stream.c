@@ -172,6 +172,7 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
         len = 0;
     }
     for (;;) {
+        unsigned drop;
         if (s->need != 0u) {
             /* A candidate is buffered and waits for s->need bytes (the common case while a
                packet arrives in 8-byte CAN frames): append up to that point, no rescan. */
@@ -184,7 +185,15 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             if (n < room) {
                 return consumed; /* all input used, still waiting */
             }
+            /* The candidate at head (an SOF) has what its next decision needs. */
+            drop = decide(s, s->buf + s->head, (size_t)(s->tail - s->head), ev);
+            if (drop == NEED_MORE) {
+                s->need = next_need(s);
+                continue;
+            }
             s->need = 0;
+            s->head = (uint16_t)(s->head + drop);
+            return consumed;
         }
         if (scan_buffer(s, ev)) {
             return consumed;
@@ -201,7 +210,6 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             /* Nothing buffered: hunt and decide on the caller's bytes directly. */
             const uint8_t *b = data + consumed;
             size_t avail = len - consumed;
-            unsigned drop;
             if (b[0] != DJIR_SOF) {
                 const uint8_t *p = (const uint8_t *)memchr(b, DJIR_SOF, avail);
                 if (p == NULL) {

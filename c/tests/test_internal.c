@@ -5,13 +5,15 @@
  *  - every emitted packet passes djir_packet_decode (both CRCs verified);
  *  - the event sequence does not depend on the chunking;
  *  - conservation: every input byte is skipped, part of a packet, or a dropped SOF;
- * and the small CRC tables compute exactly what the full tables do.
+ * and the small and the fast (slicing) CRC tables compute exactly what the full tables do.
  */
 #include "djir.h"
 #include "test_util.h"
 
 uint16_t small_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
 uint32_t small_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
+uint16_t fast_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
+uint32_t fast_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
 
 static uint32_t rng_state = 12345u;
 
@@ -164,6 +166,8 @@ int main(void)
         uint32_t c32 = rnd();
         CHECK(small_crc16_update(c16, corpus + off, n) == djir_crc16_update(c16, corpus + off, n));
         CHECK(small_crc32_update(c32, corpus + off, n) == djir_crc32_update(c32, corpus + off, n));
+        CHECK(fast_crc16_update(c16, corpus + off, n) == djir_crc16_update(c16, corpus + off, n));
+        CHECK(fast_crc32_update(c32, corpus + off, n) == djir_crc32_update(c32, corpus + off, n));
     }
     printf("corpus %lu bytes, %u events\n", (unsigned long)corpus_len, (unsigned)ev_a.n);
     return t_finish("test_internal");

@@ -34,7 +34,7 @@ def main() -> int:
         subprocess.run(cmd, check=True)
         print(f"reassembler, valid packets, x86-64 gcc -O2, {tables}:")
         ok = measure(exe) and ok
-    print(f"  command: make -C c bench (valgrind --tool=callgrind --toggle-collect=feed_stream "
+    print(f"  command: make -C c bench (valgrind --tool=callgrind --toggle-collect=djir_stream_feed "
           "build/bench/bench_stream {whole|frames} 20000)")
     print()
     size = subprocess.run([sys.executable, str(HERE / "tools" / "size_report.py")], capture_output=True, text=True)
@@ -49,7 +49,7 @@ def main() -> int:
 def measure(exe: Path) -> bool:
     ok = True
     for mode in ("whole", "frames"):
-        run = ["valgrind", "--tool=callgrind", "--toggle-collect=feed_stream", f"--callgrind-out-file={BUILD}/cg.{mode}",
+        run = ["valgrind", "--tool=callgrind", "--toggle-collect=djir_stream_feed", f"--callgrind-out-file={BUILD}/cg.{mode}",
                str(exe), mode, "20000"]
         res = subprocess.run(run, capture_output=True, text=True)
         if res.returncode != 0:

@@ -3,7 +3,7 @@
  *   bench_stream whole|frames [packets]
  * Builds the stream first (not measured), then feeds it in 4 KiB chunks ("whole") or in
  * 8-byte CAN frames ("frames") inside feed_stream(), the only function tools/bench.py
- * counts instructions in (valgrind --tool=callgrind --toggle-collect=feed_stream).
+ * feeds; tools/bench.py counts instructions inside djir_stream_feed only (valgrind --tool=callgrind --toggle-collect=djir_stream_feed), not the harness.
  */
 #include <stdio.h>
 #include <stdlib.h>

@@ -43,7 +43,7 @@ def size_of(objs: list[Path]) -> dict[str, tuple[int, int, int]]:
 
 def build(tmp: Path, cpu: str, small: bool) -> dict[str, tuple[int, int, int]]:
     objs = []
-    defs = ["-DDJIR_CRC_SMALL_TABLES=1"] if small else []
+    defs = ["-DDJIR_CRC_SMALL_TABLES=1"] if small else ["-DDJIR_CRC_SMALL_TABLES=0"]
     out_dir = tmp / f"{cpu}-{'small' if small else 'full'}"
     out_dir.mkdir()
     for src in SOURCES:
@@ -77,7 +77,8 @@ def main() -> int:
         for cpu in TARGETS:
             for small in (True, False):
                 sizes = build(tmp, cpu, small)
-                label = f"{cpu}, -Os, {'small' if small else 'full'} CRC tables"
+                default = small == (cpu == "cortex-m0plus")
+                label = f"{cpu}, -Os, {'small' if small else 'full'} CRC tables{' (the default here)' if default else ''}"
                 print(f"\n{label}")
                 print(f"  {'object':<16}{'text':>7}{'data':>7}{'bss':>7}")
                 tot = [0, 0, 0]
@@ -89,7 +90,7 @@ def main() -> int:
                 print(f"  {'total':<16}{tot[0]:>7}{tot[1]:>7}{tot[2]:>7}")
                 print(f"  flash: CRC+framing+reassembler {core} B, whole library {lib} B")
                 figures[f"{cpu}/{'small' if small else 'full'}"] = {"objects": sizes, "core_flash": core, "lib_flash": lib}
-                if cpu == "cortex-m0plus" and small:
+                if cpu == "cortex-m0plus" and small:  # the default configuration on Cortex-M0+
                     if core > BUDGET_CORE:
                         failures.append(f"core flash {core} B > {BUDGET_CORE} B")
                     if lib > BUDGET_LIB:
