@@ -177,3 +177,31 @@ def test_djir_sim_stops_on_ctrl_c(sim_factory: Callable[..., Any]) -> None:
     sim = sim_factory()
     sim.proc.send_signal(signal.SIGINT)
     assert sim.proc.wait(timeout=10) == 0
+
+
+def test_a_host_that_stops_reading_gets_whole_lines_only() -> None:
+    import re
+
+    from djir.emulator import SlcanPtyBus
+
+    bus = SlcanPtyBus(max_pending=4096)
+    with Emulator(bus, own_bus=True) as emu:
+        ser = serial.serial_for_url(bus.pty_path, timeout=0.2)
+        try:
+            assert ask(ser, "O") == b"\r"
+            emu.configure(heartbeat_hz=5000.0)
+            time.sleep(0.6)  # nobody reads: the pseudo-terminal fills, then frames are dropped
+            emu.configure(heartbeat_hz=0.0)
+            assert bus.counters["overruns"] > 0
+            ser.write(b"C\r")
+            data = b""
+            while chunk := ser.read(65536):
+                data += chunk
+        finally:
+            ser.close()
+    lines = data.split(b"\r")
+    assert lines[-1] == b""
+    frame = re.compile(rb"^t426[0-8]([0-9A-F]{2})*$")
+    torn = [ln for ln in lines[:-1] if ln and not frame.match(ln)]
+    assert torn == []
+    assert b"" in lines[:-1]  # the ack of C arrived too

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import collections
 import contextlib
+import itertools
 import logging
 import os
 import select
@@ -84,10 +85,12 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
 
     ``pty_path`` is the pseudo-terminal to give the host (``/dev/pts/N``). The bus keeps
     its own handle on the terminal, so hosts may open and close it as often as they like
-    while the bus lives. :meth:`shutdown` closes the pseudo-terminal.
+    while the bus lives. :meth:`shutdown` closes the pseudo-terminal. ``max_pending`` bytes
+    of frames are held for a host that stops reading; further frames are dropped and
+    counted (``counters["overruns"]``), never torn.
     """
 
-    def __init__(self, channel: Any = None, **kwargs: Any) -> None:
+    def __init__(self, channel: Any = None, *, max_pending: int = _MAX_OUT, **kwargs: Any) -> None:
         master, slave = os.openpty()
         tty.setraw(slave)
         os.set_blocking(master, False)
@@ -96,7 +99,12 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
         self.pty_path: str = os.ttyname(slave)
         self.channel_info = f"slcan pseudo-terminal {self.pty_path}"
         self._inbuf = bytearray()
-        self._out = bytearray()
+        #: Lines waiting for the host to read: (bytes, is_frame); the head may be partly written.
+        self._out: collections.deque[tuple[bytes, bool]] = collections.deque()
+        self._out_off = 0
+        self._out_bytes = 0
+        #: Bytes of frames held for a host that does not read; beyond that frames are dropped.
+        self.max_pending = max_pending
         self._rxq: collections.deque[can.Message] = collections.deque()
         self._write_lock = threading.Lock()
         self._closed_fds = False
@@ -129,10 +137,10 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
             return
         line = self._format(msg)
         with self._write_lock:
-            if len(self._out) + len(line) > _MAX_OUT:
+            if self._out_bytes + len(line) > self.max_pending:
                 self.counters["overruns"] += 1
                 return
-            self._out += line
+            self._queue(line, frame=True)
             self.counters["frames_out"] += 1
             self._flush_locked()
 
@@ -213,27 +221,45 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
 
     def _answer(self, reply: bytes) -> None:
         with self._write_lock:
-            self._out += reply
+            self._queue(reply, frame=False)
             self._flush_locked()
 
     def _flush_locked(self) -> None:
+        """Write pending lines without blocking; a line cut short by a full pseudo-terminal
+        stays at the head with ``_out_off`` bytes already written."""
         while self._out and not self._closed_fds:
+            batch = b"".join(line for line, _ in itertools.islice(self._out, 64))
             try:
-                n = os.write(self._master, self._out)
+                n = os.write(self._master, batch[self._out_off :])
             except BlockingIOError:
                 return
             except OSError as exc:
                 _log.debug("pty write: %s", exc)
                 return
-            del self._out[:n]
+            n += self._out_off
+            self._out_off = 0
+            while self._out and n >= len(self._out[0][0]):
+                line, _ = self._out.popleft()
+                n -= len(line)
+                self._out_bytes -= len(line)
+            self._out_off = n
+            if n:
+                return  # the pseudo-terminal is full
+
+    def _queue(self, line: bytes, *, frame: bool) -> None:
+        self._out.append((line, frame))
+        self._out_bytes += len(line)
 
     def _discard_pending(self) -> None:
+        """Forget frames the host has not been given yet (answers to its commands stay,
+        and so does a line already half written, so the host never sees a torn line)."""
         with self._write_lock:
-            self._out.clear()
-        with contextlib.suppress(Exception):
-            import termios
-
-            termios.tcflush(self._master, termios.TCOFLUSH)
+            keep: collections.deque[tuple[bytes, bool]] = collections.deque()
+            for i, (line, frame) in enumerate(self._out):
+                if not frame or (i == 0 and self._out_off):
+                    keep.append((line, frame))
+            self._out = keep
+            self._out_bytes = sum(len(line) for line, _ in keep)
 
     def _feed(self, data: bytes) -> None:
         self._inbuf += data
