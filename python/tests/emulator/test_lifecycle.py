@@ -60,6 +60,8 @@ def test_on_pty_owns_and_closes_its_pseudo_terminal() -> None:
     bus = emu.bus
     with pytest.raises(can.CanError):
         bus.send(can.Message(arbitration_id=0x222, data=b"\x00"))
+    with pytest.raises(RuntimeError, match="create a new one"):
+        emu.start()
 
 
 def test_a_bus_that_dies_is_survived(can_channel: str) -> None:
@@ -71,6 +73,7 @@ def test_a_bus_that_dies_is_survived(can_channel: str) -> None:
     time.sleep(0.1)
     assert emu.error is not None
     assert emu.running
+    emu.clock.advance(1.0)  # type: ignore[attr-defined]  # time still passes, no exception
     emu.stop()
     assert emulator_threads() == before
 

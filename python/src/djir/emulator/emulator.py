@@ -86,6 +86,7 @@ class Emulator:
         self._stopping = threading.Event()
         self._drain_waiting = 0
         self._running = False
+        self._bus_closed = False
         self._model_timer: TimerHandle | None = None
         self._push_timer: TimerHandle | None = None
         self._autotune_timer: TimerHandle | None = None
@@ -104,7 +105,7 @@ class Emulator:
     @classmethod
     def on_pty(cls, config: EmulatorConfig | None = None, clock: Clock | None = None) -> Emulator:
         """An emulator behind a new slcan pseudo-terminal (see :attr:`pty_path`); it owns
-        the pseudo-terminal and closes it on :meth:`stop`."""
+        the pseudo-terminal and closes it on :meth:`stop` (so it runs once)."""
         from .slcan import SlcanPtyBus
 
         return cls(SlcanPtyBus(), config, clock, own_bus=True)
@@ -116,6 +117,8 @@ class Emulator:
         with self._lock:
             if self._running:
                 return self
+            if self._bus_closed:
+                raise RuntimeError("this emulator shut its own bus down when it stopped; create a new one")
             self._running = True
             self._stopping.clear()
             self._model.update(self._clock.now())
@@ -161,7 +164,8 @@ class Emulator:
             self._held.clear()
         if self._own_clock:
             self._clock.stop()
-        if self._own_bus:
+        if self._own_bus and not self._bus_closed:
+            self._bus_closed = True
             try:
                 self._bus.shutdown()
             except Exception:  # pragma: no cover - shutting down a broken bus
@@ -262,7 +266,10 @@ class Emulator:
         try:
             with self._rx_lock:
                 while True:
-                    msg = self._recv(0.0)
+                    try:
+                        msg = self._recv(0.0)
+                    except (can.CanError, OSError, ValueError):
+                        break  # the bus is gone: recorded in .error; the clock goes on
                     if msg is None:
                         break
                     self._on_frame(msg)
