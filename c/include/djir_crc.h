@@ -45,6 +45,9 @@ uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
 /** djir_crc16_update(DJIR_CRC16_INIT, data, len). */
 uint16_t djir_crc16(const uint8_t *data, size_t len);
 
+/** djir_crc16(header, 10), unrolled: the header check every packet needs. Cost: O(1). */
+uint16_t djir_crc16_header(const uint8_t header[10]);
+
 /** As djir_crc16_update, for the CRC32 (start with DJIR_CRC32_INIT). */
 uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
 

@@ -407,6 +407,28 @@ uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
 
 #endif
 
+uint16_t djir_crc16_header(const uint8_t header[10])
+{
+#if DJIR_CRC_SMALL_TABLES
+    return djir_crc16_update(DJIR_CRC16_INIT, header, 10);
+#else
+    unsigned c = DJIR_CRC16_INIT;
+#define STEP(i) c = (c >> 8) ^ crc16_table[(c ^ header[i]) & 0xFFu]
+    STEP(0);
+    STEP(1);
+    STEP(2);
+    STEP(3);
+    STEP(4);
+    STEP(5);
+    STEP(6);
+    STEP(7);
+    STEP(8);
+    STEP(9);
+#undef STEP
+    return (uint16_t)c;
+#endif
+}
+
 uint16_t djir_crc16(const uint8_t *data, size_t len)
 {
     return djir_crc16_update(DJIR_CRC16_INIT, data, len);

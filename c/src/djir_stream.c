@@ -65,7 +65,7 @@ static unsigned decide(djir_stream_t *s, const uint8_t *b, size_t avail, djir_st
         if (avail < DJIR_HEADER_LEN) {
             return NEED_MORE;
         }
-        if (djir_crc16(b, 10) != (uint16_t)((unsigned)b[10] | ((unsigned)b[11] << 8))) {
+        if (djir_crc16_header(b) != (uint16_t)((unsigned)b[10] | ((unsigned)b[11] << 8))) {
             s->stats.bad_crc16++;
             ev->kind = DJIR_EV_BAD_CRC16;
             return 1u;
@@ -148,18 +148,23 @@ static uint16_t next_need(const djir_stream_t *s)
     return (uint16_t)(s->header_ok ? length_field(s->buf + s->head) : DJIR_HEADER_LEN);
 }
 
-/* Append n input bytes to the buffered candidate, compacting first when it would not fit. */
-static void append(djir_stream_t *s, const uint8_t *data, size_t n)
+/* Wait for the candidate's next decision point; make room for it in the buffer now, so
+   appending never needs to check (invariant: head + need <= max_len while need is set). */
+static void set_need(djir_stream_t *s)
 {
+    s->need = next_need(s);
     if ((size_t)s->head + s->need > s->max_len) {
         memmove(s->buf, s->buf + s->head, (size_t)(s->tail - s->head));
         s->tail = (uint16_t)(s->tail - s->head);
         s->head = 0;
     }
+}
+
+static void append(djir_stream_t *s, const uint8_t *data, size_t n)
+{
     memcpy(s->buf + s->tail, data, n);
     s->tail = (uint16_t)(s->tail + n);
 }
-
 size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev)
 {
     size_t consumed = 0;
@@ -170,6 +175,13 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
     ev->nbytes = 0;
     if (data == NULL) {
         len = 0;
+    }
+    if (s->need != 0u && (size_t)(s->tail - s->head) + len < s->need) {
+        /* Hot path: a middle CAN frame of a packet (see set_need for why it fits). */
+        if (len > 0u) {
+            append(s, data, len);
+        }
+        return len;
     }
     for (;;) {
         unsigned drop;
@@ -188,7 +200,7 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             /* The candidate at head (an SOF) has what its next decision needs. */
             drop = decide(s, s->buf + s->head, (size_t)(s->tail - s->head), ev);
             if (drop == NEED_MORE) {
-                s->need = next_need(s);
+                set_need(s);
                 continue;
             }
             s->need = 0;
@@ -199,7 +211,7 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             return consumed;
         }
         if (s->tail > s->head) {
-            s->need = next_need(s);
+            set_need(s);
             continue;
         }
         if (consumed == len) {
@@ -232,7 +244,7 @@ size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_
             memcpy(s->buf, b, avail);
             s->head = 0;
             s->tail = (uint16_t)avail;
-            s->need = next_need(s);
+            set_need(s);
             return len;
         }
     }

@@ -28,12 +28,12 @@ add_library(djir_crc_small OBJECT ../src/djir_crc.c)
 target_include_directories(djir_crc_small PRIVATE ../include)
 target_compile_definitions(djir_crc_small PRIVATE DJIR_CRC_SMALL_TABLES=1
   djir_crc16_update=small_crc16_update djir_crc32_update=small_crc32_update
-  djir_crc16=small_crc16 djir_crc32=small_crc32)
+  djir_crc16=small_crc16 djir_crc32=small_crc32 djir_crc16_header=small_crc16_header)
 add_library(djir_crc_fast OBJECT ../src/djir_crc.c)
 target_include_directories(djir_crc_fast PRIVATE ../include)
 target_compile_definitions(djir_crc_fast PRIVATE DJIR_CRC_FAST=1
   djir_crc16_update=fast_crc16_update djir_crc32_update=fast_crc32_update
-  djir_crc16=fast_crc16 djir_crc32=fast_crc32)
+  djir_crc16=fast_crc16 djir_crc32=fast_crc32 djir_crc16_header=fast_crc16_header)
 target_sources(test_internal PRIVATE $<TARGET_OBJECTS:djir_crc_small> $<TARGET_OBJECTS:djir_crc_fast>)
 add_executable(test_vectors test_vectors.c msg_pack.c ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h)
 target_include_directories(test_vectors PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,6 +14,8 @@ uint16_t small_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
 uint32_t small_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
 uint16_t fast_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
 uint32_t fast_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
+uint16_t small_crc16_header(const uint8_t header[10]);
+uint16_t fast_crc16_header(const uint8_t header[10]);
 
 static uint32_t rng_state = 12345u;
 
@@ -168,6 +170,9 @@ int main(void)
         CHECK(small_crc32_update(c32, corpus + off, n) == djir_crc32_update(c32, corpus + off, n));
         CHECK(fast_crc16_update(c16, corpus + off, n) == djir_crc16_update(c16, corpus + off, n));
         CHECK(fast_crc32_update(c32, corpus + off, n) == djir_crc32_update(c32, corpus + off, n));
+        CHECK(djir_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
+        CHECK(small_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
+        CHECK(fast_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
     }
     printf("corpus %lu bytes, %u events\n", (unsigned long)corpus_len, (unsigned)ev_a.n);
     return t_finish("test_internal");
