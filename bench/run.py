@@ -20,11 +20,19 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 
 
+#: A benchmark that runs longer than this is stopped and reported as failed, so one hung
+#: script cannot hang ``make bench`` (override with DJIR_BENCH_TIMEOUT, in seconds).
+TIMEOUT = float(os.environ.get("DJIR_BENCH_TIMEOUT", "900"))
+
+
 def run(cmd: list[str], label: str) -> bool:
     print(f"== {label}", flush=True)
     t0 = time.perf_counter()
-    rc = subprocess.call(cmd, cwd=ROOT)
-    status = "ok" if rc == 0 else f"FAILED (exit {rc})"
+    try:
+        rc = subprocess.call(cmd, cwd=ROOT, timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        rc = -1
+    status = "ok" if rc == 0 else ("TIMED OUT" if rc == -1 else f"FAILED (exit {rc})")
     print(f"== {label}: {status} in {time.perf_counter() - t0:.1f} s\n", flush=True)
     return rc == 0
 
