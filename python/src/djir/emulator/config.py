@@ -101,6 +101,7 @@ class EmulatorConfig:
     ``autotune_duration_s`` / ``autotune_push_hz``: how long auto-tune runs and how often
     it pushes 0E/10 progress.
     ``focus_calibration_s``: duration of an automatic focus-motor calibration.
+    ``focus_motor_type``: the motor-type byte of 0E/12 replies.
     ``sdk_version`` / ``remote_version``: 0E/09 answers for device IDs 1 and 2
     (``"AA.BB.CC.DD"`` or an int 0xAABBCCDD).
     ``noise_deg``: standard deviation of Gaussian noise added to *reported* angles.

@@ -13,7 +13,7 @@ from collections import deque
 
 import can
 
-from ..errors import DjirError
+from ..errors import DecodeError, DjirError
 from ..protocol.commands._base import Command, Push, Reply
 from ..protocol.message import Decoded, command_packet, decode
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID, FrameReceiver, segment
@@ -61,11 +61,12 @@ class HostLink:
         return seq
 
     def request(self, cmd: Command, timeout: float = 1.0, *, cmd_type: int | None = None) -> Reply:
-        """Send ``cmd`` and return its decoded reply; :class:`HostTimeout` if none comes."""
+        """Send ``cmd`` and return its decoded reply; :class:`HostTimeout` if none comes,
+        :class:`~djir.errors.DecodeError` if it does not decode."""
         seq = self.send(cmd, cmd_type=cmd_type)
         decoded = self.wait_reply(seq, timeout)
         if decoded.message is None or not isinstance(decoded.message, Reply):
-            raise HostTimeout(f"reply to {cmd.NAME} (seq {seq:#06x}) could not be decoded: {decoded.detail}")
+            raise DecodeError(f"reply to {cmd.NAME} (seq {seq:#06x}) could not be decoded: {decoded.detail}")
         return decoded.message
 
     def wait_reply(self, seq: int, timeout: float = 1.0) -> Decoded:
