@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -28,10 +29,22 @@ TIMEOUT = float(os.environ.get("DJIR_BENCH_TIMEOUT", "900"))
 def run(cmd: list[str], label: str) -> bool:
     print(f"== {label}", flush=True)
     t0 = time.perf_counter()
+    # Own process group, so a timeout stops the whole tree (make -C c bench spawns more).
+    proc = subprocess.Popen(cmd, cwd=ROOT, start_new_session=True)
     try:
-        rc = subprocess.call(cmd, cwd=ROOT, timeout=TIMEOUT)
+        rc = proc.wait(timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
         rc = -1
+    except KeyboardInterrupt:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait()
+        raise
     status = "ok" if rc == 0 else ("TIMED OUT" if rc == -1 else f"FAILED (exit {rc})")
     print(f"== {label}: {status} in {time.perf_counter() - t0:.1f} s\n", flush=True)
     return rc == 0
