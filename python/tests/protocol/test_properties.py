@@ -40,9 +40,10 @@ from djir.protocol.commands.user_params import parse_param
 from djir.protocol.packet import MAX_PACKET_LEN, MIN_PACKET_LEN
 from djir.protocol.registry import reply_from_fields
 
-settings.register_profile("default", max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-settings.register_profile("long", max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-settings.load_profile(os.environ.get("DJIR_HYPOTHESIS_PROFILE", "default"))
+# Applied per test (not with settings.load_profile, which would change every other
+# layer's hypothesis tests in the same run).
+EXAMPLES = {"default": 60, "long": 2000}[os.environ.get("DJIR_HYPOTHESIS_PROFILE", "default")]
+PROFILE = settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 # --- strategies ---------------------------------------------------------------------------
@@ -196,6 +197,7 @@ def _json(fields: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+@PROFILE
 @given(st.one_of(*COMMANDS, *PUSHES), seqs)
 def test_command_round_trip(cmd: c.Command, seq: int) -> None:
     raw = command_packet(cmd, seq).encode()
@@ -207,6 +209,7 @@ def test_command_round_trip(cmd: c.Command, seq: int) -> None:
     assert command_from_fields(REGISTRY[(cmd.CMD_SET, cmd.CMD_ID)].name, _json(cmd.to_fields())) == cmd
 
 
+@PROFILE
 @given(st.data(), seqs, st.sampled_from(list(ReplyLayout)))
 def test_reply_round_trip_in_both_layouts(data: st.DataObject, seq: int, layout: ReplyLayout) -> None:
     cmd, strategy = data.draw(st.sampled_from(REPLIES))
@@ -262,6 +265,7 @@ def streams(draw: st.DrawFn) -> tuple[bytes, list[bytes]]:
     return b"".join(parts), intact
 
 
+@PROFILE
 @given(streams(), st.lists(st.integers(1, 40), min_size=1, max_size=30))
 def test_any_split_gives_the_same_packets_and_errors(case: tuple[bytes, list[bytes]], sizes: list[int]) -> None:
     stream, _ = case
@@ -275,6 +279,7 @@ def test_any_split_gives_the_same_packets_and_errors(case: tuple[bytes, list[byt
     assert _events([bytes([b]) for b in stream]) == whole
 
 
+@PROFILE
 @given(streams())
 def test_every_intact_packet_is_found_whatever_surrounds_it(case: tuple[bytes, list[bytes]]) -> None:
     # A false start (garbage SOF, damaged or cut packet) only ever drops its own SOF byte,
@@ -285,6 +290,7 @@ def test_every_intact_packet_is_found_whatever_surrounds_it(case: tuple[bytes, l
     assert found == intact
 
 
+@PROFILE
 @given(st.binary(max_size=600), st.integers(MIN_PACKET_LEN, MAX_PACKET_LEN), st.integers(1, 64))
 def test_arbitrary_bytes_never_raise_and_never_yield_a_bad_packet(data: bytes, max_len: int, chunk: int) -> None:
     r = Reassembler(max_len)
@@ -308,6 +314,7 @@ def test_arbitrary_bytes_never_raise_and_never_yield_a_bad_packet(data: bytes, m
     assert in_packets + stats.skipped_bytes + dropped == len(data)
 
 
+@PROFILE
 @given(
     st.lists(st.sampled_from([b"\xaa", b"\xaa\x1a\x00", b"\xaa\xff\x03", b"\x00", b"\xaa\x11\x00\x20"]), max_size=80)
 )
@@ -342,6 +349,7 @@ RANGES: list[tuple[str, dict[str, Any], str, float, float, float]] = [
 ]
 
 
+@PROFILE
 @given(st.sampled_from(RANGES), st.floats(min_value=0, max_value=1e12, exclude_min=True), st.booleans())
 def test_out_of_range_always_raises_naming_the_field(
     case: tuple[str, dict[str, Any], str, float, float, float], excess: float, above: bool
@@ -360,6 +368,7 @@ def test_out_of_range_always_raises_naming_the_field(
         raise AssertionError(f"{name}.{field}={value!r} was accepted")
 
 
+@PROFILE
 @given(
     st.sampled_from(RANGES),
     st.one_of(
@@ -389,6 +398,7 @@ def _driver_objects(lines: list[str]) -> list[dict[str, Any]]:
     return [json.loads(line) for line in decode_lines(lines, stats=True)]
 
 
+@PROFILE
 @given(streams(), st.lists(st.integers(1, 8), min_size=1, max_size=20), st.lists(st.booleans(), max_size=20))
 def test_driver_output_does_not_depend_on_line_or_frame_boundaries(
     case: tuple[bytes, list[bytes]], sizes: list[int], foreign: list[bool]
@@ -423,6 +433,7 @@ line_parts = st.sampled_from(
 )
 
 
+@PROFILE
 @given(st.lists(st.one_of(st.text(max_size=30), st.lists(line_parts, max_size=6).map("".join)), max_size=25))
 def test_driver_never_raises_on_arbitrary_lines(lines: list[str]) -> None:
     out = list(decode_lines(lines, stats=True))
@@ -434,6 +445,7 @@ def test_driver_never_raises_on_arbitrary_lines(lines: list[str]) -> None:
     assert stats["packets"] == sum("seq" in o for o in objs)
 
 
+@PROFILE
 @given(
     st.binary(min_size=1, max_size=1007),
     seqs,
