@@ -96,6 +96,11 @@ def test_lawicel_commands(port: serial.Serial) -> None:
     assert ask(port, "C") == b"\r"  # closing twice is harmless (hosts close defensively)
     assert ask(port, "L") == b"\r"
     assert ask(port, "t2230") == b"\a"  # listen only
+    assert ask(port, "C") == b"\r"
+    port.write(b"\xff\xfe\r")  # not ASCII
+    assert port.read(1) == b"\a"
+    assert ask(port, "t" + "A" * 100) == b"\a"  # an overlong line
+    assert ask(port, "V") == b"V1013\r"  # and the adapter still answers
 
 
 def test_frames_pass_only_at_1_mbit(pty_emulator: Emulator, port: serial.Serial) -> None:
@@ -205,3 +210,17 @@ def test_a_host_that_stops_reading_gets_whole_lines_only() -> None:
     torn = [ln for ln in lines[:-1] if ln and not frame.match(ln)]
     assert torn == []
     assert b"" in lines[:-1]  # the ack of C arrived too
+
+
+def test_an_overlong_line_in_pieces_gets_one_bel(port: serial.Serial) -> None:
+    for _ in range(3):
+        port.write(b"t" + b"A" * 50)
+        port.flush()
+        time.sleep(0.05)
+    port.write(b"\rV\r")
+    got = b""
+    while not got.endswith(b"V1013\r") and len(got) < 64:
+        chunk = port.read(1)
+        assert chunk, got
+        got += chunk
+    assert got == b"\aV1013\r"  # one BEL for the whole line, then the answer to V

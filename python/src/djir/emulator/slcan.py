@@ -99,6 +99,7 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
         self.pty_path: str = os.ttyname(slave)
         self.channel_info = f"slcan pseudo-terminal {self.pty_path}"
         self._inbuf = bytearray()
+        self._skipping = False
         #: Lines waiting for the host to read: (bytes, is_frame); the head may be partly written.
         self._out: collections.deque[tuple[bytes, bool]] = collections.deque()
         self._out_off = 0
@@ -262,25 +263,30 @@ class SlcanPtyBus(can.BusABC):  # type: ignore[misc]
             self._out_bytes = sum(len(line) for line, _ in keep)
 
     def _feed(self, data: bytes) -> None:
+        """Split the host's bytes into CR-terminated commands and answer each. A line
+        longer than any Lawicel command gets one BEL, and is skipped up to its CR."""
         self._inbuf += data
         while True:
             i = self._inbuf.find(b"\r")
             if i < 0:
                 if len(self._inbuf) > _MAX_LINE:
                     self._inbuf.clear()
-                    self.counters["errors"] += 1
-                    self._answer(_BEL)
+                    if not self._skipping:
+                        self._skipping = True
+                        self.counters["errors"] += 1
+                        self._answer(_BEL)
                 return
             raw = bytes(self._inbuf[:i])
             del self._inbuf[: i + 1]
+            if self._skipping:  # the tail of an overlong line, already answered
+                self._skipping = False
+                continue
             try:
                 line = raw.decode("ascii").strip("\n")
             except UnicodeDecodeError:
-                self.counters["errors"] += 1
-                self._answer(_BEL)
-                continue
+                line = "\x00"  # answered BEL below
             self.counters["commands"] += 1
-            reply = self._command(line)
+            reply = _BEL if len(line) > _MAX_LINE else self._command(line)
             if reply == _BEL:
                 self.counters["errors"] += 1
             self._answer(reply)
