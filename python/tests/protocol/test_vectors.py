@@ -160,9 +160,15 @@ INVALID = load("invalid.json")
 def test_invalid_fields_raise_naming_the_field(vec: dict[str, Any]) -> None:
     with pytest.raises(FieldRangeError) as info:
         command_from_fields(vec["command"], vec["fields"])
-    assert info.value.field == vec["field"]
-    assert vec["field"] in str(info.value)
-    assert isinstance(info.value, ValueError)
+    exc = info.value
+    assert exc.field == vec["field"]
+    assert isinstance(exc, ValueError)
+    # The message names the field, the value given and the allowed range.
+    assert str(exc).startswith(f"{vec['field']}=") and f"(allowed: {exc.allowed})" in str(exc)
+    assert exc.allowed
+    given = vec["fields"].get(vec["field"])
+    if isinstance(given, (int, float, str)) and not isinstance(given, bool):
+        assert repr(given) in str(exc) or str(given) in str(exc)
 
 
 # --- can.json -----------------------------------------------------------------------------
