@@ -165,24 +165,38 @@ static void append(djir_stream_t *s, const uint8_t *data, size_t n)
     memcpy(s->buf + s->tail, data, n);
     s->tail = (uint16_t)(s->tail + n);
 }
+/* Keep the slow path out of line so the hot path's entry stays small. */
+#if defined(__GNUC__)
+#define DJIR_NOINLINE __attribute__((noinline))
+#else
+#define DJIR_NOINLINE
+#endif
+
+static DJIR_NOINLINE size_t feed_slow(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev);
+
 size_t djir_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev)
 {
-    size_t consumed = 0;
     if (s == NULL || ev == NULL) {
         return 0;
     }
     ev->kind = DJIR_EV_NONE;
     ev->nbytes = 0;
-    if (data == NULL) {
-        len = 0;
-    }
-    if (s->need != 0u && (size_t)(s->tail - s->head) + len < s->need) {
-        /* Hot path: a middle CAN frame of a packet (see set_need for why it fits). */
-        if (len > 0u) {
-            append(s, data, len);
+    if (data == NULL || len == 0u) {
+        if (s->head == s->tail) {
+            return 0; /* nothing buffered, nothing given (e.g. the call after an event) */
         }
+        len = 0;
+    } else if (s->need != 0u && (size_t)(s->tail - s->head) + len < s->need) {
+        /* Hot path: a middle CAN frame of a packet (see set_need for why it fits). */
+        append(s, data, len);
         return len;
     }
+    return feed_slow(s, data, len, ev);
+}
+
+static DJIR_NOINLINE size_t feed_slow(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev)
+{
+    size_t consumed = 0;
     for (;;) {
         unsigned drop;
         if (s->need != 0u) {
