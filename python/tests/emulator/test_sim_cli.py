@@ -97,3 +97,20 @@ def test_verbose_logs_pushes(sim_factory: Callable[..., Any]) -> None:
     assert sim.stop() == 0
     assert sum("push 0E/08: attitude yaw 0.0" in line for line in sim.lines) >= 3
     assert any("push 0E/10: auto-tune running 0%" in line for line in sim.lines)
+
+
+def test_the_log_explains_silently_dropped_packets(sim_factory: Callable[..., Any]) -> None:
+    from djir.protocol.message import command_packet
+
+    sim = sim_factory()
+    bus = can.Bus(interface="slcan", channel=sim.path, sleep_after_open=0)
+    try:
+        host = HostLink(bus)
+        raw = bytearray(command_packet(g.GetAngles(), seq=7).encode())
+        raw[10] ^= 0xFF  # what a CRC16 computed from the wrong init looks like to the gimbal
+        host.send_raw(bytes(raw))
+        assert host.request(g.GetAngles()).ok  # and the next good packet is answered
+    finally:
+        bus.shutdown()
+    assert sim.stop() == 0
+    assert any("dropped silently: bad CRC16 (header)" in line and "0x3AA3" in line for line in sim.lines)

@@ -335,13 +335,20 @@ class Emulator:
                     self._on_packet(item)
 
     def _count_stream_error(self, err: StreamError) -> None:
+        """Count what the reassembler dropped. Nothing goes on the bus (a gimbal stays
+        silent), but the log says it, since a wrong CRC is the classic bring-up bug."""
         if err.kind in ("bad_crc16", "bad_crc32"):
             self._bump("bad_crc")
-            _log.debug("dropped a packet with a bad %s", err.kind[4:].upper())
+            which = "CRC16 (header)" if err.kind == "bad_crc16" else "CRC32 (packet)"
+            self._say(
+                f"dropped silently: bad {which} on 0x223; check the CRC parameters "
+                "(a reflected implementation starts from 0x3AA3, not 0xC55C)"
+            )
         elif err.kind == "bad_length":
             self._bump("bad_length")
         elif err.kind == "skipped":
             self._bump("skipped_bytes", err.nbytes)
+            self._say(f"skipped {err.nbytes} byte(s) on 0x223 that do not start a packet (no SOF 0xAA)")
 
     def _on_packet(self, pkt: Packet) -> None:
         self._bump("packets_received")
