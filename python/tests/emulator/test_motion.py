@@ -195,3 +195,18 @@ def test_absolute_yaw_stays_inside_pan_limits(emulator: Emulator, host: HostLink
     assert emulator.state.joint.yaw == pytest.approx(0.0)  # so it goes the long way round
     virtual_clock.advance(0.5)
     assert emulator.state.attitude.yaw == pytest.approx(-160.0)
+
+
+def test_speed_with_the_wrong_ctrl_bits_never_takes_control(
+    emulator: Emulator, host: HostLink, virtual_clock: VirtualClock
+) -> None:
+    import struct
+
+    from djir.protocol.packet import Packet
+
+    seq = host.next_seq()
+    payload = struct.pack("<hhhB", 300, 0, 0, 0x44)  # 30 deg/s yaw, ctrl 0x40|0x04: a known peer bug
+    host.send_raw(Packet(data=b"\x0e\x01" + payload, seq=seq).encode())
+    assert host.wait_reply(seq).payload == b"\x00"  # accepted, as firmware does ...
+    virtual_clock.advance(0.3)
+    assert not emulator.state.speed_control and emulator.state.attitude.yaw == 0.0  # ... but it does not move

@@ -377,6 +377,14 @@ class Emulator:
                 self._bump("parse_errors")
                 self._reply(cmd_set, cmd_id, StatusReply(ReturnCode.PARSE_ERROR), pkt.seq)
             return
+        if (cmd_set, cmd_id) == (0x0E, 0x01) and len(payload) == 7 and payload[6] & 0x77:
+            # Speed control with reserved ctrl bits (peers send 0x40/0x04 for 0x80/0x08):
+            # firmware ignores them, so such a host simply never takes control.
+            self._say(
+                f"seq {pkt.seq:#06x} {key} {spec.name}: ctrl 0x{payload[6]:02x} has reserved bits set, ignored "
+                "(take-over is bit 7 = 0x80, ignore-focal-length bit 3 = 0x08)"
+            )
+            payload = payload[:6] + bytes([payload[6] & 0x88])
         try:
             cmd = spec.decode_command(payload)
         except DecodeError as exc:
