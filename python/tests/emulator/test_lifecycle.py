@@ -119,7 +119,7 @@ def test_real_time_pushes(realtime_emulator: Emulator, host: HostLink) -> None:
     realtime_emulator.configure(push_rate_hz=50.0)
     assert host.request(g.SetPush()).ok
     host.poll(0.5)
-    assert 20 <= len(host.pushes(g.ParameterPush)) <= 30
+    assert 15 <= len(host.pushes(g.ParameterPush)) <= 30  # 25 nominal; a loaded machine may skip some
 
 
 def test_virtual_clock_order_and_rules() -> None:

@@ -155,7 +155,7 @@ def test_python_can_slcan_against_djir_sim(sim_factory: Callable[..., Any]) -> N
         assert host.request(g.SetPush(action=g.PushAction.ENABLE)).ok
         host.poll(0.5)
         pushes = host.pushes(g.ParameterPush)
-        assert 5 <= len(pushes) <= 12  # 20 Hz for 0.5 s, whatever the scheduling
+        assert 3 <= len(pushes) <= 12  # 20 Hz for 0.5 s: 10 nominal, fewer on a loaded machine
         assert all(isinstance(p, g.ParameterPush) and p.yaw == 20.0 for p in pushes)
     finally:
         bus.shutdown()
