@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import can
 import pytest
 
@@ -71,10 +73,15 @@ def dropped_seqs(channel: str, seed: int) -> list[int]:
     emu_bus = can.Bus(interface="virtual", channel=channel)
     host_bus = can.Bus(interface="virtual", channel=channel)
     try:
-        with Emulator(emu_bus, EmulatorConfig(faults=Faults(drop=0.5, seed=seed)), VirtualClock()):
+        with Emulator(emu_bus, EmulatorConfig(faults=Faults(drop=0.5, seed=seed)), VirtualClock()) as emu:
             host = HostLink(host_bus)
             seqs = [host.send(g.GetAngles()) for _ in range(40)]
-            host.poll(0.3)
+            deadline = time.monotonic() + 10.0
+            while time.monotonic() < deadline:  # every command handled, every reply read
+                host.poll(0.01)
+                s = emu.stats
+                if s.commands_handled == 40 and len(host.raw_replies) == s.replies_sent:
+                    break
             answered = {d.packet.seq for d in host.raw_replies}
             return [s for s in seqs if s not in answered]
     finally:

@@ -83,13 +83,18 @@ class HostLink:
             self.poll(remaining, until_packet=True)
 
     def poll(self, timeout: float = 0.0, *, until_packet: bool = False) -> int:
-        """Read frames for up to ``timeout`` seconds (at least one recv); return packets seen.
+        """Read frames for ``timeout`` seconds, then everything already received (for at
+        most one more second, in case traffic never stops); return packets seen.
 
         With ``until_packet`` it returns as soon as a frame completes a packet."""
         deadline = time.monotonic() + timeout
+        hard_stop = deadline + 1.0
         n = 0
         while True:
-            msg = self.bus.recv(timeout=max(0.0, deadline - time.monotonic()))
+            now = time.monotonic()
+            if now >= hard_stop:
+                return n
+            msg = self.bus.recv(timeout=max(0.0, deadline - now))
             if msg is None:
                 return n
             for item in self._receiver.feed_frame(
@@ -104,7 +109,7 @@ class HostLink:
                     self.raw_replies.append(d)
                 self.inbox.append(d)
                 n += 1
-            if (until_packet and n) or time.monotonic() >= deadline:
+            if until_packet and n:
                 return n
 
     def pushes(self, kind: type[Push] | None = None) -> list[Push]:
