@@ -172,6 +172,8 @@ double djir_tenths_to_deg(int32_t tenths);
 /* --- 0E/00 position control ------------------------------------------------------------- */
 #define DJIR_POSITION_CONTROL_LEN 8u
 #define DJIR_POSITION_LIMIT 1800 /* ±180.0° in tenths */
+/** 0E/00 command. Wire: yaw, roll, pitch (int16 LE) | ctrl (bit0 absolute, bits 1..3 ignore
+ *  yaw/roll/pitch, bits 7..4 zero) | time_for_action (uint8). Reply: djir_status_reply_t. */
 typedef struct djir_position_control {
     int16_t yaw, roll, pitch;  /**< tenths of a degree, -1800..1800 */
     bool absolute;             /**< ctrl bit0: absolute (else incremental) */
@@ -186,6 +188,8 @@ int djir_position_control_unpack(const uint8_t *payload, size_t len, djir_positi
 /* --- 0E/01 speed control ---------------------------------------------------------------- */
 #define DJIR_SPEED_CONTROL_LEN 7u
 #define DJIR_SPEED_LIMIT 3600 /* ±360.0°/s in tenths */
+/** 0E/01 command. Wire: yaw, roll, pitch speed (int16 LE) | ctrl (bit7 take control, bit3
+ *  ignore focal length, others zero). Control lapses 0.5 s after the last one: stream it. */
 typedef struct djir_speed_control {
     int16_t yaw_speed, roll_speed, pitch_speed; /**< tenths of a degree/s, -3600..3600 */
     bool take_control;        /**< ctrl bit7: take over (1) or release (0) */
@@ -196,6 +200,7 @@ int djir_speed_control_unpack(const uint8_t *payload, size_t len, djir_speed_con
 
 /* --- 0E/02 angles ----------------------------------------------------------------------- */
 #define DJIR_GET_ANGLES_LEN 1u
+/** 0E/02 command. Wire: query (uint8). Reply: djir_angles_reply_t. */
 typedef struct djir_get_angles {
     uint8_t query; /**< DJIR_ANGLE_QUERY_* */
 } djir_get_angles_t;
@@ -203,6 +208,7 @@ int djir_get_angles_pack(const djir_get_angles_t *m, uint8_t *out, size_t cap, c
 int djir_get_angles_unpack(const uint8_t *payload, size_t len, djir_get_angles_t *out);
 
 #define DJIR_ANGLES_REPLY_LEN 8u
+/** 0E/02 reply body. Wire: return_code | data_type | yaw, roll, pitch (int16 LE). */
 typedef struct djir_angles_reply {
     uint8_t return_code;
     uint8_t data_type;        /**< DJIR_ANGLE_TYPE_* (unknown values kept) */
@@ -213,6 +219,8 @@ int djir_angles_reply_unpack(const uint8_t *body, size_t len, djir_angles_reply_
 
 /* --- 0E/03, 0E/04 angle limits ------------------------------------------------------------ */
 #define DJIR_SET_ANGLE_LIMITS_LEN 7u
+/** 0E/03 command. Wire: ctrl (0/1) | pitch_max, pitch_min, yaw_max, yaw_min, roll_max,
+ *  roll_min (uint8 degrees). Reply: djir_status_reply_t. */
 typedef struct djir_set_angle_limits {
     bool apply;                   /**< ctrl 0x01 set, 0x00 no-op */
     uint8_t pitch_max, pitch_min; /**< degrees, 0..179 each */
@@ -223,6 +231,7 @@ int djir_set_angle_limits_pack(const djir_set_angle_limits_t *m, uint8_t *out, s
 int djir_set_angle_limits_unpack(const uint8_t *payload, size_t len, djir_set_angle_limits_t *out);
 
 #define DJIR_GET_ANGLE_LIMITS_LEN 1u
+/** 0E/04 command. Wire: ctrl (0/1). Reply: djir_angle_limits_reply_t. */
 typedef struct djir_get_angle_limits {
     bool query; /**< ctrl 0x01 get */
 } djir_get_angle_limits_t;
@@ -230,6 +239,7 @@ int djir_get_angle_limits_pack(const djir_get_angle_limits_t *m, uint8_t *out, s
 int djir_get_angle_limits_unpack(const uint8_t *payload, size_t len, djir_get_angle_limits_t *out);
 
 #define DJIR_ANGLE_LIMITS_REPLY_LEN 7u
+/** 0E/04 reply body. Wire: return_code | the six limits in the order of 0E/03. */
 typedef struct djir_angle_limits_reply {
     uint8_t return_code;
     uint8_t pitch_max, pitch_min, yaw_max, yaw_min, roll_max, roll_min; /**< degrees */
@@ -240,6 +250,7 @@ int djir_angle_limits_reply_unpack(const uint8_t *body, size_t len, djir_angle_l
 
 /* --- 0E/05, 0E/06 motor stiffness (set: pitch, roll, yaw; get/push: pitch, yaw, roll) --- */
 #define DJIR_SET_MOTOR_STIFFNESS_LEN 4u
+/** 0E/05 command. Wire: ctrl (0/1) | pitch, roll, yaw (uint8 0..100, this order). */
 typedef struct djir_set_motor_stiffness {
     bool apply;
     uint8_t pitch, roll, yaw; /**< 0..100 each */
@@ -249,6 +260,7 @@ int djir_set_motor_stiffness_pack(const djir_set_motor_stiffness_t *m, uint8_t *
 int djir_set_motor_stiffness_unpack(const uint8_t *payload, size_t len, djir_set_motor_stiffness_t *out);
 
 #define DJIR_GET_MOTOR_STIFFNESS_LEN 1u
+/** 0E/06 command. Wire: ctrl (0/1). Reply: djir_motor_stiffness_reply_t. */
 typedef struct djir_get_motor_stiffness {
     bool query;
 } djir_get_motor_stiffness_t;
@@ -257,6 +269,7 @@ int djir_get_motor_stiffness_pack(const djir_get_motor_stiffness_t *m, uint8_t *
 int djir_get_motor_stiffness_unpack(const uint8_t *payload, size_t len, djir_get_motor_stiffness_t *out);
 
 #define DJIR_MOTOR_STIFFNESS_REPLY_LEN 4u
+/** 0E/06 reply body. Wire: return_code | pitch, yaw, roll (this order). */
 typedef struct djir_motor_stiffness_reply {
     uint8_t return_code;
     uint8_t pitch, yaw, roll;
@@ -267,6 +280,7 @@ int djir_motor_stiffness_reply_unpack(const uint8_t *body, size_t len, djir_moto
 
 /* --- 0E/07 push settings, 0E/08 parameter push ------------------------------------------ */
 #define DJIR_SET_PUSH_LEN 1u
+/** 0E/07 command. Wire: action (uint8). Reply: djir_status_reply_t. */
 typedef struct djir_set_push {
     uint8_t action; /**< DJIR_PUSH_ACTION_* */
 } djir_set_push_t;
@@ -274,6 +288,8 @@ int djir_set_push_pack(const djir_set_push_t *m, uint8_t *out, size_t cap, const
 int djir_set_push_unpack(const uint8_t *payload, size_t len, djir_set_push_t *out);
 
 #define DJIR_PARAMETER_PUSH_LEN 22u
+/** 0E/08 push, gimbal to host (22 bytes): flags | attitude yaw, roll, pitch | joint yaw,
+ *  roll, pitch (int16 LE) | six limits | pitch, yaw, roll stiffness. Flag bits 7..3 ignored. */
 typedef struct djir_parameter_push {
     bool angles_valid, limits_valid, stiffness_valid; /**< flags bits 0..2 (others ignored) */
     int16_t yaw, roll, pitch;                         /**< attitude, tenths of a degree */
@@ -285,6 +301,8 @@ int djir_parameter_push_pack(const djir_parameter_push_t *m, uint8_t *out, size_
 int djir_parameter_push_unpack(const uint8_t *payload, size_t len, djir_parameter_push_t *out);
 
 /* --- 0E/09 module version ----------------------------------------------------------------- */
+/** 0E/09 command. Wire: device_id (uint32 LE) [| version (uint32 LE), the v2.5 host
+ *  announcement, never answered]. Reply to the query: djir_module_version_reply_t. */
 typedef struct djir_module_version {
     uint32_t device_id; /**< DJIR_DEVICE_ID_*, any value */
     bool has_version;   /**< true: the 8-byte v2.5 host announcement (no reply) */
@@ -294,6 +312,7 @@ int djir_module_version_pack(const djir_module_version_t *m, uint8_t *out, size_
 int djir_module_version_unpack(const uint8_t *payload, size_t len, djir_module_version_t *out);
 
 #define DJIR_MODULE_VERSION_REPLY_LEN 9u
+/** 0E/09 reply body. Wire: return_code | device_id (uint32 LE) | version (uint32 LE). */
 typedef struct djir_module_version_reply {
     uint8_t return_code;
     uint32_t device_id;
@@ -305,12 +324,14 @@ int djir_module_version_reply_unpack(const uint8_t *body, size_t len, djir_modul
 
 /* --- 0E/0A external controller (no reply) ------------------------------------------------ */
 #define DJIR_JOYSTICK_CONTROL_LEN 7u
+/** 0E/0A joystick layout, no reply. Wire: 0x01 | pitch, roll, yaw speed (int16 LE). */
 typedef struct djir_joystick_control {
     int16_t pitch_speed, roll_speed, yaw_speed; /**< -15000..15000 each */
 } djir_joystick_control_t;
 int djir_joystick_control_pack(const djir_joystick_control_t *m, uint8_t *out, size_t cap, const char **bad_field);
 
 #define DJIR_DIAL_CONTROL_LEN 3u
+/** 0E/0A dial layout, no reply. Wire: 0x02 | dial_speed (int16 LE). */
 typedef struct djir_dial_control {
     int16_t dial_speed; /**< -2048..2048 */
 } djir_dial_control_t;
@@ -376,6 +397,7 @@ int djir_tlv_append_follow_function(uint8_t *buf, size_t cap, size_t *len, uint8
 int djir_tlv_append_motor_function(uint8_t *buf, size_t cap, size_t *len, bool motor_off, uint8_t reserved,
                                    const char **bad_field);
 
+/** 0E/0B command. Wire: the parameter IDs. Reply: djir_user_params_reply_t. */
 typedef struct djir_get_user_params {
     const uint8_t *ids; /**< parameter IDs to read, 1..DJIR_MAX_PAYLOAD_LEN of them */
     size_t count;
@@ -383,6 +405,7 @@ typedef struct djir_get_user_params {
 int djir_get_user_params_pack(const djir_get_user_params_t *m, uint8_t *out, size_t cap, const char **bad_field);
 int djir_get_user_params_unpack(const uint8_t *payload, size_t len, djir_get_user_params_t *out);
 
+/** 0E/0C command. Wire: TLVs (ID, LENGTH, VALUE). Reply: djir_user_params_reply_t. */
 typedef struct djir_set_user_params {
     const uint8_t *params; /**< TLV list (build it with djir_tlv_append), at least one TLV */
     size_t len;
@@ -390,6 +413,7 @@ typedef struct djir_set_user_params {
 int djir_set_user_params_pack(const djir_set_user_params_t *m, uint8_t *out, size_t cap, const char **bad_field);
 int djir_set_user_params_unpack(const uint8_t *payload, size_t len, djir_set_user_params_t *out);
 
+/** 0E/0B and 0E/0C reply body. Wire: return_code | TLVs. */
 typedef struct djir_user_params_reply {
     uint8_t return_code;
     const uint8_t *params; /**< TLV list, may be empty */
@@ -400,6 +424,7 @@ int djir_user_params_reply_unpack(const uint8_t *body, size_t len, djir_user_par
 
 /* --- 0E/0D operating mode, 0E/0E recenter / selfie / follow ------------------------------- */
 #define DJIR_SET_OPERATING_MODE_LEN 2u
+/** 0E/0D command. Wire: operating_mode (0xFE) | orientation. Reply: status. */
 typedef struct djir_set_operating_mode {
     uint8_t operating_mode; /**< must be DJIR_MODE_UNCHANGED (254) */
     uint8_t orientation;    /**< DJIR_ORIENTATION_* */
@@ -409,6 +434,8 @@ int djir_set_operating_mode_pack(const djir_set_operating_mode_t *m, uint8_t *ou
 int djir_set_operating_mode_unpack(const uint8_t *payload, size_t len, djir_set_operating_mode_t *out);
 
 #define DJIR_RECENTER_SELFIE_FOLLOW_LEN 2u
+/** 0E/0E command. Wire: mode | action (FE 01 recenter, FE 02 selfie, or a follow mode
+ *  with 00). Reply: djir_status_reply_t. */
 typedef struct djir_recenter_selfie_follow {
     uint8_t mode;   /**< DJIR_FOLLOW_MODE_*; UNCHANGED needs action RECENTER or SELFIE */
     uint8_t action; /**< DJIR_MODE_ACTION_*; a follow mode needs NONE */
@@ -419,6 +446,7 @@ int djir_recenter_selfie_follow_unpack(const uint8_t *payload, size_t len, djir_
 
 /* --- 0E/0F auto-tune, 0E/10 auto-tune status ------------------------------------------- */
 #define DJIR_AUTO_TUNE_LEN 3u
+/** 0E/0F command. Wire: TLV 00 01 | (tune_type << 1 | start). Reply: status. */
 typedef struct djir_auto_tune {
     bool start;        /**< bit0: start (1) or stop (0) */
     uint8_t tune_type; /**< bits 7..1: DJIR_AUTO_TUNE_TYPE_* */
@@ -427,6 +455,7 @@ int djir_auto_tune_pack(const djir_auto_tune_t *m, uint8_t *out, size_t cap, con
 int djir_auto_tune_unpack(const uint8_t *payload, size_t len, djir_auto_tune_t *out);
 
 #define DJIR_AUTO_TUNE_STATUS_LEN 8u
+/** 0E/10 push, gimbal to host. Wire: TLV 00 06 | status | progress | error_code (uint32 LE). */
 typedef struct djir_auto_tune_status {
     uint8_t status;      /**< DJIR_AUTO_TUNE_STATE_* (unknown values kept) */
     uint8_t progress;    /**< 0..100 percent */
@@ -437,6 +466,7 @@ int djir_auto_tune_status_unpack(const uint8_t *payload, size_t len, djir_auto_t
 
 /* --- 0E/11 ActiveTrack ------------------------------------------------------------------- */
 #define DJIR_ACTIVE_TRACK_LEN 1u
+/** 0E/11 command. Wire: action (0x03 toggles). Reply: djir_status_reply_t. */
 typedef struct djir_active_track {
     uint8_t action; /**< DJIR_TRACK_ACTION_TOGGLE */
 } djir_active_track_t;
@@ -445,6 +475,7 @@ int djir_active_track_unpack(const uint8_t *payload, size_t len, djir_active_tra
 
 /* --- 0E/12 focus motor ------------------------------------------------------------------- */
 #define DJIR_FOCUS_SET_POSITION_LEN 5u
+/** 0E/12 set_position, no reply. Wire: 01 00 02 | position (uint16 LE). */
 typedef struct djir_focus_set_position {
     uint16_t position; /**< 0..4095; no reply */
 } djir_focus_set_position_t;
@@ -452,12 +483,14 @@ int djir_focus_set_position_pack(const djir_focus_set_position_t *m, uint8_t *ou
                                  const char **bad_field);
 
 #define DJIR_FOCUS_CALIBRATE_LEN 3u
+/** 0E/12 calibrate. Wire: 02 00 | operation. Reply: djir_focus_reply_t. */
 typedef struct djir_focus_calibrate {
     uint8_t operation; /**< DJIR_FOCUS_CALIBRATION_* */
 } djir_focus_calibrate_t;
 int djir_focus_calibrate_pack(const djir_focus_calibrate_t *m, uint8_t *out, size_t cap, const char **bad_field);
 
 #define DJIR_FOCUS_GET_POSITION_LEN 2u
+/** 0E/12 get_position (wire: 15 00). Returns 2, DJIR_E_ARG or DJIR_E_NOSPACE. Cost: O(1). */
 int djir_focus_get_position_pack(uint8_t *out, size_t cap);
 
 /** Any 0E/12 command, told apart by sub_command (DJIR_FOCUS_SET_POSITION, ...). */
@@ -468,12 +501,15 @@ typedef struct djir_focus_motor {
 } djir_focus_motor_t;
 int djir_focus_motor_unpack(const uint8_t *payload, size_t len, djir_focus_motor_t *out);
 
+/** 0E/12 calibrate reply body. Wire: return_code | 0x02 | motor_type | result. */
 typedef struct djir_focus_calibrate_reply {
     uint8_t return_code;
     uint8_t sub_command; /**< DJIR_FOCUS_CALIBRATE */
     uint8_t motor_type;
     uint8_t result; /**< DJIR_FOCUS_RESULT_* (unknown values kept) */
 } djir_focus_calibrate_reply_t;
+/** 0E/12 get_position reply body. Wire: return_code | 0x15 | motor_type | calibration |
+ *  position (uint32 LE). */
 typedef struct djir_focus_position_reply {
     uint8_t return_code;
     uint8_t sub_command; /**< DJIR_FOCUS_GET_POSITION */
@@ -500,6 +536,7 @@ int djir_focus_reply_unpack(const uint8_t *body, size_t len, djir_focus_reply_t 
 
 /* --- 0D/00, 0D/01 camera ----------------------------------------------------------------- */
 #define DJIR_CAMERA_CONTROL_LEN 2u
+/** 0D/00 command. Wire: command (uint16 LE; DJI's demo sends one byte, which unpacks too). */
 typedef struct djir_camera_control {
     uint16_t command; /**< DJIR_CAMERA_*; packed as u16 LE, a 1-byte payload unpacks too */
 } djir_camera_control_t;
@@ -507,6 +544,7 @@ int djir_camera_control_pack(const djir_camera_control_t *m, uint8_t *out, size_
 int djir_camera_control_unpack(const uint8_t *payload, size_t len, djir_camera_control_t *out);
 
 #define DJIR_GET_CAMERA_STATUS_LEN 1u
+/** 0D/01 command. Wire: query (0x01). Reply: djir_camera_status_reply_t. */
 typedef struct djir_get_camera_status {
     uint8_t query; /**< DJIR_CAMERA_STATUS_QUERY_RECORDING_STATE */
 } djir_get_camera_status_t;
@@ -515,6 +553,7 @@ int djir_get_camera_status_pack(const djir_get_camera_status_t *m, uint8_t *out,
 int djir_get_camera_status_unpack(const uint8_t *payload, size_t len, djir_get_camera_status_t *out);
 
 #define DJIR_CAMERA_STATUS_REPLY_LEN 2u
+/** 0D/01 reply body. Wire: return_code | status. */
 typedef struct djir_camera_status_reply {
     uint8_t return_code;
     uint8_t status; /**< DJIR_RECORDING_STATE_* (unknown values kept) */
@@ -525,6 +564,7 @@ int djir_camera_status_reply_unpack(const uint8_t *body, size_t len, djir_camera
 
 /* --- replies that are only a return code -------------------------------------------------- */
 #define DJIR_STATUS_REPLY_LEN 1u
+/** The reply of most commands, and the cut-short form any failed reply may take. */
 typedef struct djir_status_reply {
     uint8_t return_code;
 } djir_status_reply_t;
