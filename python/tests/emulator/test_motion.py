@@ -210,3 +210,24 @@ def test_speed_with_the_wrong_ctrl_bits_never_takes_control(
     assert host.wait_reply(seq).payload == b"\x00"  # accepted, as firmware does ...
     virtual_clock.advance(0.3)
     assert not emulator.state.speed_control and emulator.state.attitude.yaw == 0.0  # ... but it does not move
+
+
+@pytest.mark.parametrize("zero", ["focus_calibration_s", "recenter_time_s", "autotune_duration_s"])
+def test_zero_durations_complete_at_once(
+    emulator: Emulator, host: HostLink, virtual_clock: VirtualClock, zero: str
+) -> None:
+    emulator.configure(**{zero: 0.0})
+    assert host.request(g.PositionControl(yaw=20.0, time_for_action=0.0)).ok
+    assert host.request(g.FocusCalibrate(operation=g.FocusCalibration.AUTO)).ok
+    assert host.request(g.RecenterSelfieFollow(action=g.ModeAction.RECENTER)).ok
+    assert host.request(g.AutoTune()).ok
+    virtual_clock.advance(0.0)  # must not spin on timers due "now"
+    state = emulator.state
+    if zero == "focus_calibration_s":
+        assert state.focus.calibration == g.FocusCalibrationState.DONE
+    if zero == "recenter_time_s":
+        assert state.attitude.yaw == 0.0 and state.motion == "idle"
+    if zero == "autotune_duration_s":
+        assert state.autotune.status == g.AutoTuneState.DONE
+    virtual_clock.advance(5.0)
+    assert emulator.state.motion == "idle"

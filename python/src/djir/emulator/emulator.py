@@ -453,7 +453,10 @@ class Emulator:
             self._model_timer.cancel()
             self._model_timer = None
         when = self._model.next_event_time()
-        if when is not None and self._running:
+        if when is not None and when <= self._clock.now():
+            self._update_model()  # due already (a zero duration): happen now, not in a timer loop
+            when = self._model.next_event_time()
+        if when is not None and when > self._clock.now() and self._running:
             self._model_timer = self._clock.call_at(when, self._on_model_timer)
 
     def _on_model_timer(self) -> None:

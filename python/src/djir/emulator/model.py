@@ -123,36 +123,39 @@ class GimbalModel:
     # --- time -------------------------------------------------------------------------
 
     def update(self, now: float) -> list[str]:
-        """Advance the model to ``now``; return what happened on the way (for the log)."""
+        """Advance the model to ``now``; return what happened on the way (for the log).
+
+        Motion is integrated over ``(t, now]``; then every transition due at or before
+        ``now`` happens (also when ``now == t``, so zero durations complete at once)."""
         events: list[str] = []
-        if now <= self.t:
-            return events
         t0 = self.t
-        if self._move is not None:
-            move = self._move
+        if now > t0:
+            if self._move is not None:
+                for axis in AXES:
+                    self.joint[axis] = self._move.at(axis, now)
+            elif self.motion in ("speed", "joystick"):
+                dt = max(0.0, min(now, self._velocity_deadline) - t0)
+                for axis in AXES:
+                    self.joint[axis] += self.velocity[axis] * dt
+            if self.dial:
+                dt = max(0.0, min(now, self._dial_deadline) - t0)
+                rate = self.dial / _DIAL_FULL * self.config.dial_full_scale
+                self.focus_position = _clamp(self.focus_position + rate * dt, 0.0, float(g.FOCUS_MAX))
+            self._clamp_to_limits()
+            self.t = now
+        if self._move is not None and now >= self._move.t1:
             for axis in AXES:
-                self.joint[axis] = move.at(axis, now)
-            if now >= move.t1:
-                self._move = None
-                self.motion = "idle"
-                events.append("position move finished")
-        elif self.motion in ("speed", "joystick"):
-            end = min(now, self._velocity_deadline)
-            dt = max(0.0, end - t0)
-            for axis in AXES:
-                self.joint[axis] += self.velocity[axis] * dt
-            if now >= self._velocity_deadline:
-                what = "speed control" if self.motion == "speed" else "joystick input"
-                events.append(f"{what} lapsed {self.config.speed_timeout_s:g} s after the last command (fail-safe)")
-                self._stop_velocity()
-        self._clamp_to_limits()
-        # Focus: dial input turns the focus motor, automatic calibration finishes.
-        if self.dial and t0 < self._dial_deadline:
-            dt = min(now, self._dial_deadline) - t0
-            rate = self.dial / _DIAL_FULL * self.config.dial_full_scale
-            self.focus_position = _clamp(self.focus_position + rate * dt, 0.0, float(g.FOCUS_MAX))
-            if now >= self._dial_deadline:
-                self.dial = 0
+                self.joint[axis] = self._move.end[axis]
+            self._clamp_to_limits()
+            self._move = None
+            self.motion = "idle"
+            events.append("position move finished")
+        elif self.motion in ("speed", "joystick") and now >= self._velocity_deadline:
+            what = "speed control" if self.motion == "speed" else "joystick input"
+            events.append(f"{what} lapsed {self.config.speed_timeout_s:g} s after the last command (fail-safe)")
+            self._stop_velocity()
+        if self.dial and now >= self._dial_deadline:
+            self.dial = 0
         if self.focus_calibrating == "auto" and now >= self._focus_cal_end:
             self.focus_calibrating = None
             self.focus_calibration = g.FocusCalibrationState.DONE
@@ -161,7 +164,6 @@ class GimbalModel:
         if self.autotune_status == g.AutoTuneState.RUNNING and now >= self._autotune_end():
             self.autotune_status = g.AutoTuneState.DONE
             events.append("auto-tune done")
-        self.t = now
         return events
 
     def next_event_time(self) -> float | None:
