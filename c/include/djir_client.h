@@ -103,7 +103,8 @@ typedef struct djir_pending {
     uint8_t used;
 } djir_pending_t;
 
-/** One gimbal connection. Caller-owned; treat the members as read-only. */
+/** One gimbal connection. Caller-owned; treat the members as read-only, and do not copy
+ *  it after djir_client_init (it points into itself: its reassembler buffer, rx_stats). */
 typedef struct djir_client {
     djir_platform_t platform;
     djir_push_fn on_push;

@@ -104,7 +104,10 @@ int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
         return DJIR_E_RANGE;
     }
     x = value * 10.0;
-    /* floor without libm: |x| is small here, so the int32 cast is exact for the integer part */
+    if (x > 2147483000.0 || x < -2147483000.0) {
+        return DJIR_E_RANGE; /* outside int32 whatever lo/hi say */
+    }
+    /* floor without libm: |x| fits an int32 here, so the cast is exact for the integer part */
     fl = (double)(int32_t)x;
     if (fl > x) {
         fl -= 1.0;

@@ -242,6 +242,11 @@ static void test_commands(void)
         CHECK(djir_deg_to_tenths(zero / zero, &t16) == DJIR_E_RANGE);      /* NaN */
         CHECK(djir_deg_to_tenths(1.0 / zero, &t16) == DJIR_E_RANGE);       /* +inf */
         CHECK(djir_deg_to_tenths(-1e308, &t16) == DJIR_E_RANGE);
+        {
+            int32_t big = 0;
+            CHECK(djir_to_tenths(3e8, INT32_MIN, INT32_MAX, &big) == DJIR_E_RANGE); /* 3e9 tenths */
+            CHECK(djir_to_tenths(-12.25, INT32_MIN, INT32_MAX, &big) == DJIR_OK && big == -122);
+        }
     }
     {
         djir_speed_control_t sc;
