@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import struct
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypeVar
 
 from ...errors import DecodeError, FieldRangeError
 from ._base import (
@@ -231,6 +231,9 @@ class AnglesReply(Reply):
 _LIMITS = ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min")
 
 
+Q = TypeVar("Q", bound="_QueryCommand")
+
+
 def _ctrl_flag(name: str, data: bytes) -> bool:
     if data[0] > 1:
         raise DecodeError(f"{name}: ctrl byte 0x{data[0]:02x} is neither 0x00 nor 0x01")
@@ -272,12 +275,8 @@ class SetAngleLimits(Command):
 
 
 @dataclass(frozen=True)
-class GetAngleLimits(Command):
-    """0E/04. ``ctrl (1 = get)``."""
-
-    CMD_SET: ClassVar[int] = GIMBAL
-    CMD_ID: ClassVar[int] = 0x04
-    NAME: ClassVar[str] = "get_angle_limits"
+class _QueryCommand(Command):
+    """A read command whose only payload is a ctrl byte: 0x01 = read, 0x00 = no operation."""
 
     query: bool = True
 
@@ -288,9 +287,18 @@ class GetAngleLimits(Command):
         return bytes([int(self.query)])
 
     @classmethod
-    def decode(cls, data: bytes) -> GetAngleLimits:
+    def decode(cls: type[Q], data: bytes) -> Q:
         need_len(cls.NAME, data, 1)
         return cls._build(query=_ctrl_flag(cls.NAME, data))
+
+
+@dataclass(frozen=True)
+class GetAngleLimits(_QueryCommand):
+    """0E/04. ``ctrl (1 = get)``."""
+
+    CMD_SET: ClassVar[int] = GIMBAL
+    CMD_ID: ClassVar[int] = 0x04
+    NAME: ClassVar[str] = "get_angle_limits"
 
 
 @dataclass(frozen=True)
@@ -355,25 +363,12 @@ class SetMotorStiffness(Command):
 
 
 @dataclass(frozen=True)
-class GetMotorStiffness(Command):
+class GetMotorStiffness(_QueryCommand):
     """0E/06. ``ctrl (1 = get)``."""
 
     CMD_SET: ClassVar[int] = GIMBAL
     CMD_ID: ClassVar[int] = 0x06
     NAME: ClassVar[str] = "get_motor_stiffness"
-
-    query: bool = True
-
-    def __post_init__(self) -> None:
-        check_bool("query", self.query)
-
-    def encode(self) -> bytes:
-        return bytes([int(self.query)])
-
-    @classmethod
-    def decode(cls, data: bytes) -> GetMotorStiffness:
-        need_len(cls.NAME, data, 1)
-        return cls._build(query=_ctrl_flag(cls.NAME, data))
 
 
 @dataclass(frozen=True)
