@@ -99,7 +99,7 @@ int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
     if (out == NULL) {
         return DJIR_E_ARG;
     }
-    limit = ((double)(lo < 0 ? -lo : lo) + (double)(hi < 0 ? -hi : hi)) / 10.0 + 1.0;
+    limit = ((lo < 0 ? -(double)lo : (double)lo) + (hi < 0 ? -(double)hi : (double)hi)) / 10.0 + 1.0;
     if (!(value == value) || value > limit || value < -limit) { /* NaN, inf, far out */
         return DJIR_E_RANGE;
     }
