@@ -114,3 +114,26 @@ def test_the_log_explains_silently_dropped_packets(sim_factory: Callable[..., An
         bus.shutdown()
     assert sim.stop() == 0
     assert any("dropped silently: bad CRC16 (header)" in line and "0x3AA3" in line for line in sim.lines)
+
+
+def test_link_gives_the_pty_a_fixed_path(sim_factory: Callable[..., Any], tmp_path: Any) -> None:
+    link = tmp_path / "gimbal"
+    sim = sim_factory("--link", str(link), "--quiet")
+    assert link.is_symlink() and str(link.resolve()) == sim.path
+    bus = can.Bus(interface="slcan", channel=str(link), sleep_after_open=0)
+    try:
+        assert HostLink(bus).request(g.GetAngles()).ok
+    finally:
+        bus.shutdown()
+    assert sim.stop() == 0
+    assert not link.exists() and not link.is_symlink()  # removed on exit
+
+
+def test_link_usage_errors(tmp_path: Any) -> None:
+    plain = tmp_path / "file"
+    plain.write_text("keep me")
+    result = run_sim("--pty", "--link", str(plain))
+    assert result.returncode == 2 and "not a symlink" in result.stderr
+    assert plain.read_text() == "keep me"
+    result = run_sim("-i", "virtual", "-c", "x", "--link", str(tmp_path / "l"))
+    assert result.returncode == 2 and "--link needs --pty" in result.stderr

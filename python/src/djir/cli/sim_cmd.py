@@ -10,6 +10,7 @@ or SIGTERM stops it cleanly, with exit code 0.
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -68,6 +69,11 @@ class _Log:
 
 @click.command("sim")
 @click.option("--pty", "use_pty", is_flag=True, help="Open an slcan pseudo-terminal; its path is stdout's first line.")
+@click.option(
+    "--link",
+    type=click.Path(dir_okay=False),
+    help="With --pty: also make this symlink to the pseudo-terminal (a fixed path for tools); removed on exit.",
+)
 @click.option("-i", "--interface", help="python-can interface to join instead (socketcan, slcan, pcan, virtual, ...).")
 @click.option("-c", "--channel", help="python-can channel (can0, /dev/ttyACM0, a virtual channel name, ...).")
 @click.option("--bitrate", type=click.IntRange(1), default=None, help="Bit rate for adapters that set it [1000000].")
@@ -106,6 +112,7 @@ class _Log:
 def sim_cmd(
     ctx: click.Context,
     use_pty: bool,
+    link: str | None,
     interface: str | None,
     channel: str | None,
     bitrate: int | None,
@@ -146,6 +153,11 @@ def sim_cmd(
             "nothing to join: pass --pty for an slcan pseudo-terminal, "
             "or --interface and --channel for a python-can bus"
         )
+    if link is not None:
+        if not use_pty:
+            raise UsageFailure("--link needs --pty (it links to the pseudo-terminal)")
+        if os.path.lexists(link) and not os.path.islink(link):
+            raise UsageFailure(f"--link {link}: exists and is not a symlink; refusing to replace it")
     handle_angles = _handle(handle)
     try:
         config = EmulatorConfig(
@@ -180,7 +192,7 @@ def sim_cmd(
     for sig in (signal.SIGINT, signal.SIGTERM):
         previous[sig] = signal.signal(sig, on_signal)
     try:
-        emu = _run(config, use_pty, interface, channel, bitrate, handle_angles, duration, log, stop, verbose)
+        emu = _run(config, use_pty, link, interface, channel, bitrate, handle_angles, duration, log, stop, verbose)
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
@@ -194,6 +206,7 @@ def sim_cmd(
 def _run(
     config: EmulatorConfig,
     use_pty: bool,
+    link: str | None,
     interface: str | None,
     channel: str | None,
     bitrate: int | None,
@@ -204,15 +217,25 @@ def _run(
     verbose: bool,
 ) -> Emulator:
     bus: can.BusABC
+    pty_path: str | None = None
     if use_pty:
         try:
             pty_bus = SlcanPtyBus()
         except OSError as exc:
             raise AdapterError(f"cannot open a pseudo-terminal: {exc}") from None
         pty_bus.add_listener(log)
-        sys.stdout.write(pty_bus.pty_path + "\n")
+        if link is not None:
+            try:
+                if os.path.islink(link):
+                    os.unlink(link)
+                os.symlink(pty_bus.pty_path, link)
+            except OSError as exc:
+                pty_bus.shutdown()
+                raise AdapterError(f"--link {link}: cannot create the symlink: {exc}") from None
+        pty_path = pty_bus.pty_path
+        sys.stdout.write(pty_path + "\n")
         sys.stdout.flush()
-        where = f"slcan pseudo-terminal {pty_bus.pty_path}"
+        where = f"slcan pseudo-terminal {pty_bus.pty_path}" + (f" (also {link})" if link else "")
         bus = pty_bus
     else:
         assert interface is not None
@@ -241,4 +264,6 @@ def _run(
             stop.wait(wait)
     finally:
         emu.stop()
+        if link is not None and pty_path is not None and os.path.islink(link) and os.readlink(link) == pty_path:
+            os.unlink(link)
     return emu
