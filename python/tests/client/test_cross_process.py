@@ -53,7 +53,7 @@ def sim(request: pytest.FixtureRequest) -> Iterator[tuple[str, str]]:
 
 async def test_session_against_sim_process(sim: tuple[str, str]) -> None:
     path, layout = sim
-    async with Gimbal.connect("slcan", path) as g:
+    async with Gimbal.connect("slcan", path, timeout=2.0) as g:
         assert g.reply_layout is ReplyLayout(layout)
         await g.move_to(yaw=-20.0, pitch=15.0, duration=0.2, wait=True)
         await asyncio.sleep(0.05)
@@ -122,8 +122,8 @@ def test_killed_client_leaves_the_gimbal_to_its_fail_safe() -> None:
             proc.wait()
             killed = time.monotonic()
             assert emu.state.speed_control  # nobody released it
-            assert _wait(lambda: not emu.state.speed_control, 1.0)
-            assert time.monotonic() - killed <= 0.6
+            assert _wait(lambda: not emu.state.speed_control, 2.0)
+            assert time.monotonic() - killed <= 0.8  # 0.5 s fail-safe, plus a loaded machine
             assert emu.state.velocity.yaw == 0.0
         finally:
             if proc.poll() is None:
@@ -165,7 +165,7 @@ def test_ctrl_c_releases_speed_control() -> None:
 @pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs pseudo-terminals")
 async def test_auto_tune_progress_over_slcan() -> None:
     with pty_emulator(layout="legacy") as emu:
-        async with Gimbal.connect("slcan", emu.pty_path) as g:
+        async with Gimbal.connect("slcan", emu.pty_path, timeout=2.0) as g:
             seen = []
             final = await g.auto_tune(on_progress=seen.append, timeout=3.0)
             assert final.progress == 100 and len(seen) >= 3

@@ -41,7 +41,7 @@ async def test_dropped_reply_to_a_write_is_not_resent(channel: str) -> None:
 
 async def test_duplicated_replies_are_dropped(channel: str) -> None:
     with virtual_emulator(channel) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
             emu.configure(faults=Faults(duplicate=1.0))
             limits = await g.get_limits()
             stiff = await g.get_stiffness()
@@ -66,13 +66,13 @@ async def test_corrupted_replies_never_decode(channel: str) -> None:
 async def test_delayed_reply_times_out_then_is_counted_late(channel: str) -> None:
     with virtual_emulator(channel) as emu:
         async with Gimbal.connect("virtual", channel, timeout=FAST, read_retry=RetryPolicy.none()) as g:
-            emu.configure(faults=Faults(delay=1.0, delay_s=0.08))
+            emu.configure(faults=Faults(delay=1.0, delay_s=0.25))
             t0 = time.monotonic()
             with pytest.raises(CommandTimeoutError):
                 await g.get_limits()
-            assert time.monotonic() - t0 < 0.07
+            assert time.monotonic() - t0 < 0.2  # the 30 ms timeout, not the 250 ms reply
             emu.configure(faults=Faults())
-            await asyncio.sleep(0.1)
+            await asyncio.sleep(0.3)
             assert g.transaction_stats.late_replies == 1
             a = await g.get_attitude()  # the late limits reply went nowhere
             assert isinstance(a, Angles)
@@ -80,7 +80,7 @@ async def test_delayed_reply_times_out_then_is_counted_late(channel: str) -> Non
 
 async def test_reordered_replies_reach_the_right_callers(channel: str) -> None:
     with virtual_emulator(channel) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
             await g.set_limits(AngleLimits(100, 40, 150, 140, 25, 20))
             emu.configure(faults=Faults(reorder=1.0, reorder_hold_s=0.01))
             for _ in range(3):
@@ -96,7 +96,7 @@ async def test_reordered_replies_reach_the_right_callers(channel: str) -> None:
 
 async def test_background_traffic_at_high_rate(channel: str) -> None:
     with virtual_emulator(channel, heartbeat_hz=7000.0, focus_wheel_hz=400.0) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
             end = time.monotonic() + 0.4
             n = 0
             while time.monotonic() < end:
@@ -133,7 +133,7 @@ async def test_garbled_slcan_lines_are_counted_and_survived() -> None:
     """Serial noise between a USB-serial adapter and the host: python-can cannot parse the
     line; that frame is lost, the session is not."""
     with pty_emulator() as emu:
-        async with Gimbal.connect("slcan", emu.pty_path) as g:
+        async with Gimbal.connect("slcan", emu.pty_path, timeout=2.0) as g:
             await g.get_attitude()
             os.write(emu.bus.fileno(), b"tZZZ80011223344556677\rt2228QQ\r")
             await asyncio.sleep(0.05)

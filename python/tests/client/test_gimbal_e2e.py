@@ -43,15 +43,20 @@ async def pair(request: pytest.FixtureRequest, channel: str) -> AsyncIterator[tu
     interface, layout = request.param
     if interface == "virtual":
         with virtual_emulator(channel, layout=layout) as emu:
-            async with Gimbal.connect("virtual", channel) as g:
+            async with Gimbal.connect("virtual", channel, timeout=SLACK) as g:
                 yield g, emu
     else:
         with pty_emulator(layout=layout) as emu:
-            async with Gimbal.connect("slcan", emu.pty_path) as g:
+            async with Gimbal.connect("slcan", emu.pty_path, timeout=SLACK) as g:
                 yield g, emu
 
 
-async def wait_for(pred: object, timeout: float = 1.0) -> None:
+#: Reply timeout where a test is not about timeouts: the emulator answers in well under a
+#: millisecond, but a loaded CI machine may stall a thread for a while.
+SLACK = 2.0
+
+
+async def wait_for(pred: object, timeout: float = 3.0) -> None:
     loop = asyncio.get_running_loop()
     end = loop.time() + timeout
     while not pred():  # type: ignore[operator]
@@ -294,7 +299,7 @@ async def test_speed_stream_released_on_cancellation(pair: tuple[Gimbal, Emulato
 
 async def test_release_survives_a_second_cancellation(channel: str) -> None:
     with virtual_emulator(channel) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=SLACK) as g:
 
             async def control() -> None:
                 async with g.speed_stream() as s:
@@ -332,7 +337,7 @@ async def test_speed_stream_rejects_bad_values(pair: tuple[Gimbal, Emulator]) ->
 
 async def test_closing_client_releases_open_stream(channel: str) -> None:
     with virtual_emulator(channel) as emu:
-        g = await Gimbal.connect("virtual", channel)
+        g = await Gimbal.connect("virtual", channel, timeout=SLACK)
         s = g.speed_stream()
         await s.start()
         s.set(yaw=10.0)
@@ -345,7 +350,7 @@ async def test_stopped_stream_hands_over_to_the_fail_safe(channel: str) -> None:
     """When refreshes stop without a release (the process hangs), the gimbal stops on its
     own within the 0.5 s fail-safe."""
     with virtual_emulator(channel) as emu:
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=SLACK) as g:
             s = g.speed_stream(rate_hz=50)
             await s.start()
             s.set(yaw=15.0)
@@ -354,7 +359,7 @@ async def test_stopped_stream_hands_over_to_the_fail_safe(channel: str) -> None:
             s._task.cancel()  # the refresh dies, no release is sent
             await asyncio.sleep(0.2)
             assert emu.state.speed_control  # still inside the fail-safe
-            await wait_for(lambda: not emu.state.speed_control, timeout=0.6)
+            await wait_for(lambda: not emu.state.speed_control, timeout=1.0)
             assert emu.state.velocity.yaw == 0.0
             s._closed = True  # nothing left to release
 

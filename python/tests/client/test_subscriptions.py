@@ -13,14 +13,14 @@ from djir.protocol import AutoTuneStatus, ParameterPush
 
 async def test_get_times_out_with_builtin_timeout_error(channel: str) -> None:
     with virtual_emulator(channel):
-        async with Gimbal.connect("virtual", channel) as g, g.subscribe(ParameterPush) as sub:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g, g.subscribe(ParameterPush) as sub:
             with pytest.raises(TimeoutError):  # pushes are off
                 await sub.get(timeout=0.05)
 
 
 async def test_slow_consumer_loses_oldest_pushes_only(channel: str) -> None:
     with virtual_emulator(channel, push_rate_hz=200.0):
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
             fast = g.subscribe(ParameterPush)
             slow = g.subscribe(ParameterPush, maxsize=3)
             await g.set_push(True)
@@ -40,7 +40,7 @@ async def test_slow_consumer_loses_oldest_pushes_only(channel: str) -> None:
 
 async def test_subscription_ends_when_client_closes(channel: str) -> None:
     with virtual_emulator(channel):
-        g = await Gimbal.connect("virtual", channel)
+        g = await Gimbal.connect("virtual", channel, timeout=2.0)
         sub = g.subscribe()
 
         async def consume() -> int:
@@ -57,7 +57,7 @@ async def test_subscription_ends_when_client_closes(channel: str) -> None:
 
 async def test_subscription_raises_when_adapter_vanishes() -> None:
     with pty_emulator() as emu:
-        async with Gimbal.connect("slcan", emu.pty_path) as g:
+        async with Gimbal.connect("slcan", emu.pty_path, timeout=2.0) as g:
             sub = g.subscribe(AutoTuneStatus)
             emu.stop()
             with pytest.raises(TransportError):
@@ -66,7 +66,7 @@ async def test_subscription_raises_when_adapter_vanishes() -> None:
 
 async def test_failing_callbacks_are_counted_not_propagated(channel: str) -> None:
     with virtual_emulator(channel):
-        async with Gimbal.connect("virtual", channel) as g:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
 
             def bad(push: ParameterPush) -> None:
                 raise RuntimeError("callback bug")

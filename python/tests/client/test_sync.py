@@ -35,7 +35,7 @@ def test_same_methods_and_signatures_as_gimbal() -> None:
 
 def test_session(channel: str) -> None:
     with virtual_emulator(channel) as emu:
-        with SyncGimbal.connect("virtual", channel) as g:
+        with SyncGimbal.connect("virtual", channel, timeout=2.0) as g:
             assert str(g.version) == "01.04.08.00" and g.reply_layout is not None
             g.move_to(yaw=10.0, duration=0.1, wait=True)
             time.sleep(0.03)
@@ -67,7 +67,7 @@ def test_session(channel: str) -> None:
 
 
 def test_speed_stream_released_on_exception(channel: str) -> None:
-    with virtual_emulator(channel) as emu, SyncGimbal.connect("virtual", channel) as g:
+    with virtual_emulator(channel) as emu, SyncGimbal.connect("virtual", channel, timeout=2.0) as g:
         with pytest.raises(RuntimeError, match="boom"), g.speed_stream() as s:
             s.set(yaw=12.0)
             time.sleep(0.05)
@@ -84,7 +84,7 @@ def test_connect_failure_leaves_no_thread(channel: str) -> None:
 
 def test_blocking_call_from_callback_is_refused(channel: str) -> None:
     errors: list[BaseException] = []
-    with virtual_emulator(channel), SyncGimbal.connect("virtual", channel) as g:
+    with virtual_emulator(channel), SyncGimbal.connect("virtual", channel, timeout=2.0) as g:
 
         def cb(push: ParameterPush) -> None:
             try:

@@ -145,6 +145,7 @@ async def test_late_reply_is_counted_and_never_delivered(peer: ScriptedPeer) -> 
         assert ei.value.command == "get_angle_limits" and ei.value.timeout == FAST
         assert "get_angle_limits" in str(ei.value) and "50 ms" in str(ei.value)
         # The late limits reply goes out just before the angles reply: only the latter counts.
+        g.timeout = 2.0  # no more timeouts wanted, however loaded the machine
         angles = await g.get_attitude()
         assert angles.yaw == 10.5
         await asyncio.sleep(0.02)

@@ -729,10 +729,13 @@ class Gimbal:
             sub.close()
 
     async def _stop_auto_tune_quietly(self) -> None:
+        # Retried like a speed release: stopping matters more than not repeating a stop.
         try:
-            await self.stop_auto_tune()
-        except DjirError:
-            pass
+            reply = await self._transactions.request(AutoTune(start=False), self.timeout, self.release_retry)
+            if not reply.ok:
+                log.warning("auto-tune stop refused: %s", reply.return_code.meaning)
+        except DjirError as exc:
+            log.warning("auto-tune stop failed: %s", exc)
 
     async def stop_auto_tune(self) -> None:
         """Stop a running auto-tune (0E/0F stop)."""
