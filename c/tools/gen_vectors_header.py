@@ -34,7 +34,7 @@ def cstr(s: str) -> str:
         elif 32 <= o < 127:
             out.append(ch)
         else:
-            out.append("".join("\\%03o" % b for b in ch.encode("utf-8")))
+            out.append("".join(f"\\{b:03o}" for b in ch.encode("utf-8")))
     return '"' + "".join(out) + '"'
 
 
@@ -45,15 +45,28 @@ def dumps(obj: Any) -> str:
 ENUMS = {
     "query_angles": {"none": 0, "attitude": 1, "joint": 2},
     "push_action": {"none": 0, "enable": 1, "disable": 2},
-    "orientation": {"none": 0, "landscape": 1, "landscape_180": 2, "portrait_90": 3,
-                    "portrait_minus_90": 4, "toggle": 5, "default": 0xFF},
+    "orientation": {
+        "none": 0,
+        "landscape": 1,
+        "landscape_180": 2,
+        "portrait_90": 3,
+        "portrait_minus_90": 4,
+        "toggle": 5,
+        "default": 0xFF,
+    },
     "follow_mode": {"lock": 0, "yaw_follow": 2, "sport": 3, "unchanged": 0xFE},
     "mode_action": {"none": 0, "recenter": 1, "selfie": 2},
     "tune_type": {"default": 0, "single_attitude": 1},
     "track_action": {"toggle": 3},
     "focus_cal": {"none": 0, "auto": 1, "manual": 2, "set_min": 4, "set_max": 5, "stop": 6},
-    "camera": {"shutter": 1, "stop_shutter": 2, "start_recording": 3, "stop_recording": 4,
-               "center_focus": 5, "end_center_focus": 0x0B},
+    "camera": {
+        "shutter": 1,
+        "stop_shutter": 2,
+        "start_recording": 3,
+        "stop_recording": 4,
+        "center_focus": 5,
+        "end_center_focus": 0x0B,
+    },
     "camera_query": {"recording_state": 1},
     "roll_mode": {"three_axis": 0, "two_axis": 1, "roll_360": 2, "roll_360_3d": 3},
 }
@@ -61,49 +74,118 @@ ENUMS = {
 # command -> (C type, pack function, defaults (C statements), {field: kind})
 T16 = ("tenths", -32768, 32767)
 COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {
-    "position_control": ("djir_position_control_t", "djir_position_control_pack",
-                         ["m.absolute = true;", "m.time_for_action = 10;"],
-                         {"yaw": T16, "roll": T16, "pitch": T16, "absolute": ("bool",), "ignore_yaw": ("bool",),
-                          "ignore_roll": ("bool",), "ignore_pitch": ("bool",),
-                          "time_for_action": ("tenths", 0, 255)}),
-    "speed_control": ("djir_speed_control_t", "djir_speed_control_pack", [],
-                      {"yaw_speed": T16, "roll_speed": T16, "pitch_speed": T16, "take_control": ("bool",),
-                       "ignore_focal_length": ("bool",)}),
-    "get_angles": ("djir_get_angles_t", "djir_get_angles_pack", ["m.query = 1;"],
-                   {"query": ("enum", "query_angles")}),
-    "set_angle_limits": ("djir_set_angle_limits_t", "djir_set_angle_limits_pack", [],
-                         {"apply": ("bool",), **{k: ("int", 0, 255) for k in
-                          ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min")}}),
-    "set_motor_stiffness": ("djir_set_motor_stiffness_t", "djir_set_motor_stiffness_pack", [],
-                            {"apply": ("bool",), "pitch": ("int", 0, 255), "roll": ("int", 0, 255),
-                             "yaw": ("int", 0, 255)}),
+    "position_control": (
+        "djir_position_control_t",
+        "djir_position_control_pack",
+        ["m.absolute = true;", "m.time_for_action = 10;"],
+        {
+            "yaw": T16,
+            "roll": T16,
+            "pitch": T16,
+            "absolute": ("bool",),
+            "ignore_yaw": ("bool",),
+            "ignore_roll": ("bool",),
+            "ignore_pitch": ("bool",),
+            "time_for_action": ("tenths", 0, 255),
+        },
+    ),
+    "speed_control": (
+        "djir_speed_control_t",
+        "djir_speed_control_pack",
+        [],
+        {
+            "yaw_speed": T16,
+            "roll_speed": T16,
+            "pitch_speed": T16,
+            "take_control": ("bool",),
+            "ignore_focal_length": ("bool",),
+        },
+    ),
+    "get_angles": ("djir_get_angles_t", "djir_get_angles_pack", ["m.query = 1;"], {"query": ("enum", "query_angles")}),
+    "set_angle_limits": (
+        "djir_set_angle_limits_t",
+        "djir_set_angle_limits_pack",
+        [],
+        {
+            "apply": ("bool",),
+            **{k: ("int", 0, 255) for k in ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min")},
+        },
+    ),
+    "set_motor_stiffness": (
+        "djir_set_motor_stiffness_t",
+        "djir_set_motor_stiffness_pack",
+        [],
+        {"apply": ("bool",), "pitch": ("int", 0, 255), "roll": ("int", 0, 255), "yaw": ("int", 0, 255)},
+    ),
     "set_push": ("djir_set_push_t", "djir_set_push_pack", ["m.action = 1;"], {"action": ("enum", "push_action")}),
-    "module_version": ("djir_module_version_t", "djir_module_version_pack", ["m.device_id = 1;"],
-                       {"device_id": ("int", 0, 0xFFFFFFFF), "version": ("version",)}),
-    "set_operating_mode": ("djir_set_operating_mode_t", "djir_set_operating_mode_pack",
-                           ["m.operating_mode = 254;"],
-                           {"operating_mode": ("int", 0, 255), "orientation": ("enum", "orientation")}),
-    "recenter_selfie_follow": ("djir_recenter_selfie_follow_t", "djir_recenter_selfie_follow_pack",
-                               ["m.mode = 0xFE;", "m.action = 1;"],
-                               {"mode": ("enum", "follow_mode"), "action": ("enum", "mode_action")}),
-    "auto_tune": ("djir_auto_tune_t", "djir_auto_tune_pack", ["m.start = true;"],
-                  {"start": ("bool",), "tune_type": ("enum", "tune_type")}),
-    "active_track": ("djir_active_track_t", "djir_active_track_pack", ["m.action = 3;"],
-                     {"action": ("enum", "track_action")}),
-    "camera_control": ("djir_camera_control_t", "djir_camera_control_pack", ["m.command = 1;"],
-                       {"command": ("enum16", "camera")}),
-    "camera_status": ("djir_get_camera_status_t", "djir_get_camera_status_pack", ["m.query = 1;"],
-                      {"query": ("enum", "camera_query")}),
+    "module_version": (
+        "djir_module_version_t",
+        "djir_module_version_pack",
+        ["m.device_id = 1;"],
+        {"device_id": ("int", 0, 0xFFFFFFFF), "version": ("version",)},
+    ),
+    "set_operating_mode": (
+        "djir_set_operating_mode_t",
+        "djir_set_operating_mode_pack",
+        ["m.operating_mode = 254;"],
+        {"operating_mode": ("int", 0, 255), "orientation": ("enum", "orientation")},
+    ),
+    "recenter_selfie_follow": (
+        "djir_recenter_selfie_follow_t",
+        "djir_recenter_selfie_follow_pack",
+        ["m.mode = 0xFE;", "m.action = 1;"],
+        {"mode": ("enum", "follow_mode"), "action": ("enum", "mode_action")},
+    ),
+    "auto_tune": (
+        "djir_auto_tune_t",
+        "djir_auto_tune_pack",
+        ["m.start = true;"],
+        {"start": ("bool",), "tune_type": ("enum", "tune_type")},
+    ),
+    "active_track": (
+        "djir_active_track_t",
+        "djir_active_track_pack",
+        ["m.action = 3;"],
+        {"action": ("enum", "track_action")},
+    ),
+    "camera_control": (
+        "djir_camera_control_t",
+        "djir_camera_control_pack",
+        ["m.command = 1;"],
+        {"command": ("enum16", "camera")},
+    ),
+    "camera_status": (
+        "djir_get_camera_status_t",
+        "djir_get_camera_status_pack",
+        ["m.query = 1;"],
+        {"query": ("enum", "camera_query")},
+    ),
 }
 VARIANTS = {
-    ("external_control", "joystick"): ("djir_joystick_control_t", "djir_joystick_control_pack", [],
-                                       {k: ("int", -32768, 32767) for k in ("pitch_speed", "roll_speed", "yaw_speed")}),
-    ("external_control", "dial"): ("djir_dial_control_t", "djir_dial_control_pack", [],
-                                   {"dial_speed": ("int", -32768, 32767)}),
-    ("focus_motor", "set_position"): ("djir_focus_set_position_t", "djir_focus_set_position_pack", [],
-                                      {"position": ("int", 0, 65535)}),
-    ("focus_motor", "calibrate"): ("djir_focus_calibrate_t", "djir_focus_calibrate_pack", ["m.operation = 1;"],
-                                   {"operation": ("enum", "focus_cal")}),
+    ("external_control", "joystick"): (
+        "djir_joystick_control_t",
+        "djir_joystick_control_pack",
+        [],
+        {k: ("int", -32768, 32767) for k in ("pitch_speed", "roll_speed", "yaw_speed")},
+    ),
+    ("external_control", "dial"): (
+        "djir_dial_control_t",
+        "djir_dial_control_pack",
+        [],
+        {"dial_speed": ("int", -32768, 32767)},
+    ),
+    ("focus_motor", "set_position"): (
+        "djir_focus_set_position_t",
+        "djir_focus_set_position_pack",
+        [],
+        {"position": ("int", 0, 65535)},
+    ),
+    ("focus_motor", "calibrate"): (
+        "djir_focus_calibrate_t",
+        "djir_focus_calibrate_pack",
+        ["m.operation = 1;"],
+        {"operation": ("enum", "focus_cal")},
+    ),
 }
 
 
@@ -128,9 +210,11 @@ def assign(field: str, kind: tuple[Any, ...], value: Any) -> list[str]:
             raise TypeRefused(f"{field}={value!r}: the C field is an integer count of tenths")
         lo, hi = kind[1], kind[2]
         # Real units go through the documented helper; it must refuse what does not fit.
-        return [f"rc = djir_to_tenths({value!r}, {lo}, {hi}, &t);",
-                f"if (rc != DJIR_OK) {{ HELPER_REFUSED(\"djir_to_tenths({field})\"); }}",
-                f"m.{field} = ({'uint8_t' if lo == 0 else 'int16_t'})t;"]
+        return [
+            f"rc = djir_to_tenths({value!r}, {lo}, {hi}, &t);",
+            f'if (rc != DJIR_OK) {{ HELPER_REFUSED("djir_to_tenths({field})"); }}',
+            f"m.{field} = ({'uint8_t' if lo == 0 else 'int16_t'})t;",
+        ]
     if k == "int":
         if isinstance(value, bool) or not isinstance(value, int):
             raise TypeRefused(f"{field}={value!r}: the C field is an integer")
@@ -143,7 +227,11 @@ def assign(field: str, kind: tuple[Any, ...], value: Any) -> list[str]:
             if value not in names:
                 raise TypeRefused(f"{field}={value!r}: no such DJIR_* constant")
             value = names[value]
-        if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= (0xFFFF if k == "enum16" else 0xFF):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, int)
+            or not 0 <= value <= (0xFFFF if k == "enum16" else 0xFF)
+        ):
             raise TypeRefused(f"{field}={value!r}: outside the C type")
         return [f"m.{field} = {value};"]
     if k == "version":
@@ -169,16 +257,21 @@ def tlv_statements(params: Any) -> list[str]:
             rm = ENUMS["roll_mode"].get(rm, rm) if isinstance(rm, str) else rm
             if not isinstance(rm, int):
                 raise TypeRefused(f"roll_mode={p['roll_mode']!r}: no such constant")
-            out.append(f"rc = djir_tlv_append_follow_function(tlv, sizeof(tlv), &tlv_len, {rm}, {p.get('reserved', 0)}, &bad);")
+            out.append(
+                f"rc = djir_tlv_append_follow_function(tlv, sizeof(tlv), &tlv_len, {rm}, {p.get('reserved', 0)}, &bad);"
+            )
         elif pid == 0x23 and "motor_off" in p:
             mo = "true" if p["motor_off"] else "false"
-            out.append(f"rc = djir_tlv_append_motor_function(tlv, sizeof(tlv), &tlv_len, {mo}, {p.get('reserved', 0)}, &bad);")
+            out.append(
+                f"rc = djir_tlv_append_motor_function(tlv, sizeof(tlv), &tlv_len, {mo}, {p.get('reserved', 0)}, &bad);"
+            )
         else:
             raw = bytes.fromhex(p.get("raw", ""))
             if len(raw) > 255:
                 raise TypeRefused(f"value: {len(raw)} bytes, a TLV LENGTH is one byte (djir_tlv_append takes uint8_t)")
             arr = ", ".join(str(b) for b in raw) or "0"
-            out.append(f"{{ static const uint8_t v[] = {{{arr}}}; rc = djir_tlv_append(tlv, sizeof(tlv), &tlv_len, {pid}, v, {len(raw)}); }}")
+            append = f"rc = djir_tlv_append(tlv, sizeof(tlv), &tlv_len, {pid}, v, {len(raw)});"
+            out.append(f"{{ static const uint8_t v[] = {{{arr}}}; {append} }}")
         out.append("if (rc == DJIR_E_RANGE) { PACK_REFUSED_AT(bad); }")
         out.append("CHECK(rc == DJIR_OK);")
     return out
@@ -190,22 +283,28 @@ def invalid_case(v: dict[str, Any]) -> str:
     try:
         if name == "get_user_params":
             ids = fields.get("ids", [0])
-            if not isinstance(ids, list) or any(isinstance(i, bool) or not isinstance(i, int) or not 0 <= i <= 255 for i in ids):
+            if not isinstance(ids, list) or any(
+                isinstance(i, bool) or not isinstance(i, int) or not 0 <= i <= 255 for i in ids
+            ):
                 raise TypeRefused(f"ids={ids!r}: the C field is a uint8_t array")
             arr = ", ".join(str(i) for i in ids) or "0"
-            body = [f"{{ static const uint8_t ids[] = {{{arr}}};",
-                    "djir_get_user_params_t m; m.ids = ids; m.count = 1;",
-                    "PACK_OK(djir_get_user_params_pack);",
-                    f"m.count = {len(ids)};",
-                    "PACK_EXPECT_REFUSED(djir_get_user_params_pack); }"]
+            body = [
+                f"{{ static const uint8_t ids[] = {{{arr}}};",
+                "djir_get_user_params_t m; m.ids = ids; m.count = 1;",
+                "PACK_OK(djir_get_user_params_pack);",
+                f"m.count = {len(ids)};",
+                "PACK_EXPECT_REFUSED(djir_get_user_params_pack); }",
+            ]
         elif name == "set_user_params":
             stmts = tlv_statements(fields.get("params", []))
-            body = ["{ static const uint8_t def[] = {0, 1, 0};",
-                    "djir_set_user_params_t m; m.params = def; m.len = sizeof(def);",
-                    "PACK_OK(djir_set_user_params_pack);",
-                    *stmts,
-                    "m.params = tlv; m.len = tlv_len;",
-                    "PACK_EXPECT_REFUSED(djir_set_user_params_pack); }"]
+            body = [
+                "{ static const uint8_t def[] = {0, 1, 0};",
+                "djir_set_user_params_t m; m.params = def; m.len = sizeof(def);",
+                "PACK_OK(djir_set_user_params_pack);",
+                *stmts,
+                "m.params = tlv; m.len = tlv_len;",
+                "PACK_EXPECT_REFUSED(djir_set_user_params_pack); }",
+            ]
         else:
             if name in ("external_control", "focus_motor"):
                 key = "device_type" if name == "external_control" else "sub_command"
@@ -233,8 +332,12 @@ def main() -> int:
     invalid = json.loads((src / "invalid.json").read_text())
     can = json.loads((src / "can.json").read_text())
     streams = json.loads((src / "streams.json").read_text())
-    w = ["/* Generated from the vectors/ JSON files by tools/gen_vectors_header.py. Do not edit. */",
-         "#ifndef DJIR_VECTORS_DATA_H", "#define DJIR_VECTORS_DATA_H", ""]
+    w = [
+        "/* Generated from the vectors/ JSON files by tools/gen_vectors_header.py. Do not edit. */",
+        "#ifndef DJIR_VECTORS_DATA_H",
+        "#define DJIR_VECTORS_DATA_H",
+        "",
+    ]
     w.append("static const vec_crc_t vec_crc[] = {")
     for v in crc:
         w.append(f"    {{{cstr(v['name'])}, {cstr(v['data'])}, {v['crc16']}u, {v['crc32']}uL}},")
@@ -256,9 +359,11 @@ def main() -> int:
     w.append("};")
     w.append("")
     w.append("static void run_invalid_vectors(void)\n{")
-    w.append("    int rc = 0;\n    int32_t t = 0;\n    const char *bad = NULL;\n"
-             "    uint8_t tlv[1024];\n    size_t tlv_len = 0;\n"
-             "    (void)rc; (void)t; (void)bad; (void)tlv; (void)tlv_len;")
+    w.append(
+        "    int rc = 0;\n    int32_t t = 0;\n    const char *bad = NULL;\n"
+        "    uint8_t tlv[1024];\n    size_t tlv_len = 0;\n"
+        "    (void)rc; (void)t; (void)bad; (void)tlv; (void)tlv_len;"
+    )
     for v in invalid:
         w.append(invalid_case(v))
     w.append("}")

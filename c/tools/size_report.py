@@ -23,9 +23,25 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent.parent
 SOURCES = sorted((HERE / "src").glob("*.c"))
 CC = "arm-none-eabi-gcc"
-FLAGS = ["-std=c99", "-Os", "-mthumb", "-ffunction-sections", "-fdata-sections", "-Wall", "-Wextra", "-Werror",
-         "-pedantic", "-Wconversion", "-Wsign-conversion", "-Wshadow", "-Wcast-align"]
-TARGETS = {"cortex-m0plus": ["-mcpu=cortex-m0plus"], "cortex-m4": ["-mcpu=cortex-m4", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]}
+FLAGS = [
+    "-std=c99",
+    "-Os",
+    "-mthumb",
+    "-ffunction-sections",
+    "-fdata-sections",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+    "-Wconversion",
+    "-Wsign-conversion",
+    "-Wshadow",
+    "-Wcast-align",
+]
+TARGETS = {
+    "cortex-m0plus": ["-mcpu=cortex-m0plus"],
+    "cortex-m4": ["-mcpu=cortex-m4", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"],
+}
 CORE = ("djir_crc", "djir_packet", "djir_stream")
 BUDGET_CORE = 3 * 1024
 BUDGET_LIB = 12 * 1024
@@ -33,7 +49,9 @@ BUDGET_CLIENT_RAM = 1024
 
 
 def size_of(objs: list[Path]) -> dict[str, tuple[int, int, int]]:
-    out = subprocess.run(["arm-none-eabi-size", "-B", *map(str, objs)], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(
+        ["arm-none-eabi-size", "-B", *map(str, objs)], check=True, capture_output=True, text=True
+    ).stdout
     res = {}
     for line in out.splitlines()[1:]:
         text, data, bss, _dec, _hex, name = line.split()
@@ -48,8 +66,9 @@ def build(tmp: Path, cpu: str, small: bool) -> dict[str, tuple[int, int, int]]:
     out_dir.mkdir()
     for src in SOURCES:
         obj = out_dir / f"{src.stem}.o"
-        subprocess.run([CC, *FLAGS, *TARGETS[cpu], *defs, "-I", str(HERE / "include"), "-c", str(src), "-o", str(obj)],
-                       check=True)
+        subprocess.run(
+            [CC, *FLAGS, *TARGETS[cpu], *defs, "-I", str(HERE / "include"), "-c", str(src), "-o", str(obj)], check=True
+        )
         objs.append(obj)
     return size_of(objs)
 
@@ -58,7 +77,9 @@ def client_ram(tmp: Path, cpu: str) -> int:
     probe = tmp / "probe.c"
     probe.write_text('#include "djir_client.h"\ndjir_client_t probe_client;\n')
     obj = tmp / "probe.o"
-    subprocess.run([CC, *FLAGS, *TARGETS[cpu], "-I", str(HERE / "include"), "-c", str(probe), "-o", str(obj)], check=True)
+    subprocess.run(
+        [CC, *FLAGS, *TARGETS[cpu], "-I", str(HERE / "include"), "-c", str(probe), "-o", str(obj)], check=True
+    )
     return size_of([obj])["probe"][2]
 
 
@@ -78,7 +99,9 @@ def main() -> int:
             for small in (True, False):
                 sizes = build(tmp, cpu, small)
                 default = small == (cpu == "cortex-m0plus")
-                label = f"{cpu}, -Os, {'small' if small else 'full'} CRC tables{' (the default here)' if default else ''}"
+                label = (
+                    f"{cpu}, -Os, {'small' if small else 'full'} CRC tables{' (the default here)' if default else ''}"
+                )
                 print(f"\n{label}")
                 print(f"  {'object':<16}{'text':>7}{'data':>7}{'bss':>7}")
                 tot = [0, 0, 0]
@@ -89,7 +112,11 @@ def main() -> int:
                 lib = tot[0] + tot[1]
                 print(f"  {'total':<16}{tot[0]:>7}{tot[1]:>7}{tot[2]:>7}")
                 print(f"  flash: CRC+framing+reassembler {core} B, whole library {lib} B")
-                figures[f"{cpu}/{'small' if small else 'full'}"] = {"objects": sizes, "core_flash": core, "lib_flash": lib}
+                figures[f"{cpu}/{'small' if small else 'full'}"] = {
+                    "objects": sizes,
+                    "core_flash": core,
+                    "lib_flash": lib,
+                }
                 if cpu == "cortex-m0plus" and small:  # the default configuration on Cortex-M0+
                     if core > BUDGET_CORE:
                         failures.append(f"core flash {core} B > {BUDGET_CORE} B")
@@ -101,8 +128,10 @@ def main() -> int:
             if ram > BUDGET_CLIENT_RAM:
                 failures.append(f"{cpu} client RAM {ram} B > {BUDGET_CLIENT_RAM} B")
     print()
-    print(f"budgets (Cortex-M0+): core <= {BUDGET_CORE} B with small tables, library <= {BUDGET_LIB} B, "
-          f"client RAM <= {BUDGET_CLIENT_RAM} B: {'FAILED: ' + '; '.join(failures) if failures else 'all met'}")
+    print(
+        f"budgets (Cortex-M0+): core <= {BUDGET_CORE} B with small tables, library <= {BUDGET_LIB} B, "
+        f"client RAM <= {BUDGET_CLIENT_RAM} B: {'FAILED: ' + '; '.join(failures) if failures else 'all met'}"
+    )
     if args.json:
         args.json.write_text(json.dumps(figures, indent=1))
     return 1 if failures and args.check else 0
