@@ -370,3 +370,42 @@ def test_noise_on_reported_angles_is_seeded(can_channel: str, host: HostLink) ->
     a, b = readings(1), readings(1)
     assert a == b and len(set(a)) > 3 and max(abs(x) for x in a) < 3.0
     assert readings(2) != a
+
+
+@pytest.mark.parametrize(
+    ("name", "data"),
+    [
+        ("position_control, reserved ctrl bits", b"\x0e\x00" + bytes(6) + b"\x11\x0a"),
+        ("speed_control, short", b"\x0e\x01\x00\x00\x80"),
+        ("get_angles, long", b"\x0e\x02\x01\x01"),
+        ("set_angle_limits, ctrl 2", b"\x0e\x03\x02" + bytes(6)),
+        ("get_angle_limits, ctrl 5", b"\x0e\x04\x05"),
+        ("set_motor_stiffness, short", b"\x0e\x05\x01\x10"),
+        ("get_motor_stiffness, empty", b"\x0e\x06"),
+        ("set_push, action 3", b"\x0e\x07\x03"),
+        ("module_version, 3 bytes", b"\x0e\x09\x01\x00\x00"),
+        ("get_user_params, no IDs", b"\x0e\x0b"),
+        ("set_user_params, no TLV", b"\x0e\x0c"),
+        ("set_operating_mode, orientation 9", b"\x0e\x0d\xfe\x09"),
+        ("recenter_selfie_follow, mode 1", b"\x0e\x0e\x01\x00"),
+        ("auto_tune, wrong TLV id", b"\x0e\x0f\x01\x01\x01"),
+        ("active_track, not 03", b"\x0e\x11\x01"),
+        ("focus_motor, calibrate op 3", b"\x0e\x12\x02\x00\x03"),
+        ("camera_control, empty", b"\x0d\x00"),
+        ("camera_status, query 2", b"\x0d\x01\x02"),
+    ],
+)
+def test_malformed_payloads_get_parse_error(emulator: Emulator, host: HostLink, name: str, data: bytes) -> None:
+    before = emulator.state
+    seq = host.next_seq()
+    host.send_raw(Packet(data=data, seq=seq).encode())
+    d = host.wait_reply(seq)
+    assert d.packet.data == data[:2] + b"\x01", name  # CmdSet, CmdID, 0x01 parse error
+    after = emulator.state
+    assert (after.attitude, after.limits, after.stiffness, after.push_enabled) == (
+        before.attitude,
+        before.limits,
+        before.stiffness,
+        before.push_enabled,
+    )
+    assert emulator.stats.parse_errors == 1
