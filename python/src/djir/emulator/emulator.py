@@ -569,6 +569,9 @@ class Emulator:
             ):
                 due = int(rate * elapsed + 1e-9) - self._bg_sent[can_id]
                 self._bg_sent[can_id] += max(0, due)
+                # A real-time clock that fell far behind (a stalled machine) drops the
+                # backlog instead of bursting it: at most 0.1 s worth per tick.
+                due = min(due, int(rate * 0.1) + 1)
                 for _ in range(due):
                     data = self._bg_rng.getrandbits(64).to_bytes(8, "little")
                     frames.append(can.Message(arbitration_id=can_id, is_extended_id=False, data=data))
