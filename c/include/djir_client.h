@@ -22,7 +22,7 @@
  * caller), except that platform.lock/unlock, when given, are held around every packet sent
  * so that several clients (or other code) sharing one bus never interleave frames.
  * Callbacks run inside djir_client_on_frame / djir_client_poll; they may send new requests
- * (a slot is freed before its callback runs).
+ * (a slot is freed before its callback runs) but must not call djir_client_on_frame.
  */
 #ifndef DJIR_CLIENT_H
 #define DJIR_CLIENT_H
