@@ -231,3 +231,13 @@ def test_zero_durations_complete_at_once(
         assert state.autotune.status == g.AutoTuneState.DONE
     virtual_clock.advance(5.0)
     assert emulator.state.motion == "idle"
+
+
+def test_joint_yaw_sign_quirk(emulator: Emulator, host: HostLink, virtual_clock: VirtualClock) -> None:
+    emulator.configure(joint_yaw_reversed=True)
+    assert host.request(g.SpeedControl(yaw_speed=20.0)).ok
+    virtual_clock.advance(0.5)
+    joint = host.request(g.GetAngles(query=g.AngleQuery.JOINT))
+    att = host.request(g.GetAngles(query=g.AngleQuery.ATTITUDE))
+    assert isinstance(joint, g.AnglesReply) and isinstance(att, g.AnglesReply)
+    assert (att.yaw, joint.yaw) == (10.0, -10.0)  # positive speed, decreasing reported joint yaw

@@ -108,6 +108,8 @@ class EmulatorConfig:
     ``heartbeat_hz`` / ``focus_wheel_hz``: background traffic on 0x426 and 0x530 (0 = off;
     an RS 5 sends over 7000 frames/s on 0x426, a Focus Wheel about 400 Hz on 0x530).
     ``camera_connected``: with False, camera commands fail with return code 0x02.
+    ``joint_yaw_reversed``: report joint yaw with the opposite sign (0E/02 joint and the
+    push), as some models do: positive yaw speed then *decreases* the reported joint yaw.
     ``faults``: see :class:`Faults`. ``seed`` drives the noise and background payloads.
     """
 
@@ -127,6 +129,7 @@ class EmulatorConfig:
     heartbeat_hz: float = 0.0
     focus_wheel_hz: float = 0.0
     camera_connected: bool = True
+    joint_yaw_reversed: bool = False
     faults: Faults = field(default_factory=Faults)
     seed: int = 0
 
@@ -163,8 +166,9 @@ class EmulatorConfig:
         object.__setattr__(self, "noise_deg", float(self.noise_deg))
         object.__setattr__(self, "heartbeat_hz", _rate("heartbeat_hz", self.heartbeat_hz, 20000.0))
         object.__setattr__(self, "focus_wheel_hz", _rate("focus_wheel_hz", self.focus_wheel_hz, 20000.0))
-        if not isinstance(self.camera_connected, bool):
-            raise FieldRangeError("camera_connected", self.camera_connected, "true or false")
+        for name in ("camera_connected", "joint_yaw_reversed"):
+            if not isinstance(getattr(self, name), bool):
+                raise FieldRangeError(name, getattr(self, name), "true or false")
         if not isinstance(self.faults, Faults):
             raise FieldRangeError("faults", self.faults, "a Faults instance")
         object.__setattr__(self, "seed", _int("seed", self.seed, 0, 2**63 - 1))

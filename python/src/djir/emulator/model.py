@@ -239,7 +239,10 @@ class GimbalModel:
         return att
 
     def reported_joint(self) -> dict[str, float]:
-        return self._noisy(self.joint)
+        joint = self._noisy(self.joint)
+        if self.config.joint_yaw_reversed:
+            joint["yaw"] = -joint["yaw"]  # the sign quirk of some models (PROTOCOL-NOTES, 0E/01)
+        return joint
 
     def parameter_push(self) -> g.ParameterPush:
         att, joint, lim, st = self.reported_attitude(), self.reported_joint(), self.limits, self.stiffness
