@@ -110,7 +110,8 @@ class Dispatcher:
     def __init__(self) -> None:
         self._subs: list[PushSubscription[Any]] = []
         self._callbacks: list[tuple[type[Push], Callable[[Any], Any]]] = []
-        self._tasks: set[asyncio.Task[None]] = set()
+        #: Callback tasks still running, with the callback's coroutine.
+        self._tasks: dict[asyncio.Future[None], Awaitable[Any]] = {}
         self.callback_errors = 0
 
     def add_callback(self, kind: type[P], callback: PushCallback[P]) -> Callable[[], None]:
@@ -138,8 +139,11 @@ class Dispatcher:
                 continue
             if inspect.isawaitable(result):
                 task = asyncio.ensure_future(self._run(result))
-                self._tasks.add(task)
-                task.add_done_callback(self._tasks.discard)
+                self._tasks[task] = result
+                task.add_done_callback(self._forget)
+
+    def _forget(self, task: asyncio.Future[None]) -> None:
+        self._tasks.pop(task, None)
 
     async def _run(self, aw: Awaitable[Any]) -> None:
         try:
@@ -156,11 +160,14 @@ class Dispatcher:
             sub._finish(exc if exc is not None and not isinstance(exc, ClientClosedError) else None)
         self._subs.clear()
         self._callbacks.clear()
-        tasks = tuple(self._tasks)
-        for t in tasks:
+        pending = dict(self._tasks)
+        for t in pending:
             t.cancel()
-        if tasks:
-            await asyncio.gather(*tasks, return_exceptions=True)
+        if pending:
+            await asyncio.gather(*pending, return_exceptions=True)
+        for aw in pending.values():
+            if inspect.iscoroutine(aw):
+                aw.close()  # cancelled before it ever ran: close it, no "never awaited"
 
     def fail(self, exc: DjirError) -> None:
         for sub in tuple(self._subs):
