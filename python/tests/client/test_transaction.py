@@ -385,11 +385,13 @@ async def test_foreign_frames_reaching_the_reader_are_counted(channel: str) -> N
                 can.Message(arbitration_id=0x426, data=b"\xaa" * 8, is_extended_id=False),
                 can.Message(arbitration_id=0x222, data=b"\xaa" * 8, is_extended_id=True),
                 can.Message(arbitration_id=0x222, is_remote_frame=True, is_extended_id=False, dlc=8),
+                can.Message(arbitration_id=0x222, is_error_frame=True, is_extended_id=False),
+                can.Message(arbitration_id=0x222, is_fd=True, data=b"\xaa" * 12, is_extended_id=False),
             ):
                 peer.bus.send(msg)
             assert (await g.get_attitude()).yaw == 10.5
             await asyncio.sleep(0.02)
-            assert g.stats["transport"]["foreign_frames"] == 3
+            assert g.stats["transport"]["foreign_frames"] == 5
             assert g.stats["transport"]["stream_errors"] == 0
 
 

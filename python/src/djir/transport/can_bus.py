@@ -238,7 +238,8 @@ class CanTransport:
                 continue
             stats.frames_in += 1
             if msg.is_error_frame or msg.is_fd:
-                stats.foreign_frames += 1
+                receiver.foreign_frames += 1  # not ours either; one counter for all of them
+                stats.foreign_frames = receiver.foreign_frames
                 continue
             out = receiver.feed_frame(
                 msg.arbitration_id, msg.data, is_extended=msg.is_extended_id, is_remote=msg.is_remote_frame
