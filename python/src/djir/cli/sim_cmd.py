@@ -1,8 +1,9 @@
 """``djir sim``: run the virtual gimbal in the foreground.
 
 With ``--pty`` it sits behind a pseudo-terminal speaking slcan (a CANable-style adapter):
-the terminal's path is the first line of stdout, so scripts can do
-``path=$(djir sim --pty | head -1)``-style plumbing, and any slcan host can connect. With
+the terminal's path is the first line of stdout (a script can run it in the background
+with stdout to a file and read that line, or ask for a fixed ``--link`` path), and any
+slcan host can connect. With
 ``--interface``/``--channel`` it joins a python-can bus instead (SocketCAN, an adapter, a
 ``virtual`` channel). Then it logs, one line each, what it received and what it did. Ctrl-C
 or SIGTERM stops it cleanly, with exit code 0.
