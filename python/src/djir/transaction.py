@@ -20,8 +20,9 @@ import asyncio
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from typing import TypeVar
 
-from .errors import ClientClosedError, CommandTimeoutError, DjirError, ProtocolError
+from .errors import ClientClosedError, CommandTimeoutError, DjirError, ProtocolError, TransportError
 from .protocol.commands._base import Command, Reply
 from .protocol.message import ReplyLayout, command_packet, decode, reply_layout
 from .protocol.packet import CMD_TYPE_NO_REPLY, Packet
@@ -276,9 +277,20 @@ class Transactions:
 
     def _check_open(self) -> None:
         if self._closed is not None:
-            if isinstance(self._closed, ClientClosedError):
-                raise ClientClosedError(str(self._closed))
-            raise self._closed
+            raise fresh(self._closed)
+
+
+E = TypeVar("E", bound=BaseException)
+
+
+def fresh(exc: E) -> E:
+    """A new instance of a stored error, to raise again and again: re-raising one instance
+    would chain every traceback onto it. (A session that failed keeps its first error.)"""
+    if isinstance(exc, TransportError):
+        return TransportError(exc.interface, exc.channel, exc.detail)  # type: ignore[return-value]
+    if isinstance(exc, ClientClosedError):
+        return ClientClosedError(str(exc))  # type: ignore[return-value]
+    return exc
 
 
 def _remember(recent: OrderedDict[int, None], seq: int) -> None:

@@ -92,7 +92,7 @@ from ..protocol.commands import (
 from ..protocol.commands._base import Command, Push, Reply
 from ..protocol.message import ReplyLayout, decode
 from ..protocol.packet import Packet
-from ..transaction import RetryPolicy, Transactions, TransactionStats
+from ..transaction import RetryPolicy, Transactions, TransactionStats, fresh
 from ..transport import CanTransport, open_bus
 from .results import (
     AngleLimits,
@@ -369,7 +369,7 @@ class Gimbal:
 
     def _check_usable(self) -> None:
         if self._failed is not None:
-            raise self._failed
+            raise fresh(self._failed)
         if self._closed:
             raise ClientClosedError("the client is closed")
         if not self._started:

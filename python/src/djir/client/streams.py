@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 from ..errors import DjirError, FieldRangeError, GimbalRejectedError
 from ..protocol.commands import FocusSetPosition, SpeedControl
 from ..protocol.commands._base import Reply
+from ..transaction import fresh
 
 if TYPE_CHECKING:
     from types import TracebackType
@@ -83,7 +84,7 @@ class _Stream:
 
     def _check(self) -> None:
         if self._error is not None:
-            raise self._error
+            raise fresh(self._error)
         if self._closed:
             from ..errors import ClientClosedError
 
@@ -213,7 +214,7 @@ class SpeedStream(_Stream):
     async def _stop_and_release(self) -> None:
         await self._stop_task()
         if self._error is not None:
-            raise self._error
+            raise fresh(self._error)
         g = self._gimbal
         zero = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=self.ignore_focal_length)
         release = SpeedControl(0.0, 0.0, 0.0, take_control=False, ignore_focal_length=self.ignore_focal_length)
@@ -262,7 +263,7 @@ class FocusStream(_Stream):
         self._closed = True
         await self._stop_task()
         if self._error is not None:
-            raise self._error
+            raise fresh(self._error)
 
     async def __aenter__(self) -> FocusStream:
         await self.start()

@@ -190,7 +190,8 @@ class CanTransport:
         if self._closed:
             raise self._error("the transport is closed")
         if self._failed is not None:
-            raise self._failed
+            f = self._failed
+            raise TransportError(f.interface, f.channel, f.detail)
         frames = [
             can.Message(arbitration_id=self.tx_id, data=chunk, is_extended_id=False, dlc=len(chunk))
             for chunk in segment(raw)
