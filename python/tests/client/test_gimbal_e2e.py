@@ -261,6 +261,7 @@ async def test_speed_stream_holds_speed_then_releases(pair: tuple[Gimbal, Emulat
         st = emu.state
         assert st.speed_control and st.velocity.yaw == pytest.approx(20.0)
         assert s.target == (20.0, 0.0, -5.0)
+        assert s.since_last_ack is not None and s.since_last_ack < 0.2
     st = emu.state
     assert not st.speed_control and st.velocity.as_tuple() == (0.0, 0.0, 0.0)
     assert s.stats.sent >= 30 and s.stats.acknowledged >= s.stats.sent - 2

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import math
+import time
 from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING
 
@@ -161,6 +162,7 @@ class SpeedStream(_Stream):
         super().__init__(gimbal, rate_hz)
         self.ignore_focal_length = ignore_focal_length
         self._cmd = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=ignore_focal_length)
+        self._last_ack: float | None = None
 
     def set(self, yaw: float = 0.0, roll: float = 0.0, pitch: float = 0.0) -> None:
         """New target speeds in degrees/s (axes not given are 0)."""
@@ -182,6 +184,12 @@ class SpeedStream(_Stream):
         self.stats.sent += 1
         fut.add_done_callback(self._on_ack)
 
+    @property
+    def since_last_ack(self) -> float | None:
+        """Seconds since the gimbal last acknowledged a refresh (None before the first):
+        a control loop can watch it to notice a gimbal that stopped answering."""
+        return None if self._last_ack is None else time.monotonic() - self._last_ack
+
     def _on_ack(self, fut: asyncio.Future[Reply]) -> None:
         if fut.cancelled():
             return
@@ -189,6 +197,7 @@ class SpeedStream(_Stream):
         if exc is None:
             if fut.result().ok:
                 self.stats.acknowledged += 1
+                self._last_ack = time.monotonic()
             else:
                 self.stats.rejected += 1
         elif isinstance(exc, TimeoutError):

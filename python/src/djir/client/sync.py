@@ -450,6 +450,10 @@ class SyncSpeedStream(_SyncStream):
     def target(self) -> tuple[float, float, float]:
         return self._stream.target
 
+    @property
+    def since_last_ack(self) -> float | None:
+        return self._stream.since_last_ack
+
     def __enter__(self) -> SyncSpeedStream:
         self.start()
         return self
