@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import asyncio
 import dataclasses
+import time
 
 import can
 import pytest
@@ -140,7 +141,8 @@ def focus_sweep(interface: str, channel: str) -> None:
         g.calibrate_focus("auto")
         with g.focus_stream(rate_hz=50) as focus:  # re-sends 0E/12 set-position, no reply
             for position in range(0, 4096, 512):
-                focus.set(position)
+                focus.set(position)  # taken up by the next refresh, 20 ms later at most
+                time.sleep(0.05)
         g.set_follow_mode("yaw_follow")
 
 
@@ -148,6 +150,7 @@ def test_focus_sweep(channel: str) -> None:
     with virtual_emulator(channel) as emu:
         focus_sweep("virtual", channel)
         assert emu.state.follow_mode.name == "YAW_FOLLOW"
+        assert emu.state.focus.position == 3584  # the last position of the sweep
 
 
 def test_my_code_against_the_emulator() -> None:
