@@ -29,7 +29,7 @@ import can
 
 from djir import Gimbal
 from djir.emulator import Emulator, EmulatorConfig
-from djir.protocol import FrameReceiver, SpeedControl, decode
+from djir.protocol import FrameReceiver, Packet, SpeedControl, decode
 
 CHANNEL = f"djir-client-bench-{os.getpid()}"
 
@@ -70,8 +70,12 @@ class WireListener:
             if msg is None:
                 continue
             for item in self._rx.feed_frame(msg.arbitration_id, msg.data):
-                d = decode(item) if not isinstance(item, Exception) and hasattr(item, "data") else None
-                if d is not None and isinstance(d.message, SpeedControl) and d.message.take_control:
+                if not isinstance(item, Packet):
+                    continue
+                cmd = decode(item).message
+                # Refreshes only: the stream's final zero-speed command follows the last
+                # refresh at once and is not a period.
+                if isinstance(cmd, SpeedControl) and cmd.take_control and cmd.yaw_speed != 0.0:
                     self.times.append(msg.timestamp)
 
     def close(self) -> None:
@@ -142,7 +146,7 @@ async def bench(requests: int, seconds: float) -> dict[str, float]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--requests", type=int, default=2000)
-    ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--seconds", type=float, default=10.0, help="length of each streaming phase")
     args = ap.parse_args()
     bus = can.Bus(interface="virtual", channel=CHANNEL)
     try:

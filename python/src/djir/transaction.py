@@ -176,14 +176,13 @@ class Transactions:
             raise
         self.stats.requests += 1
         pending.timer = loop.call_later(timeout, self._expire, seq, pending, timeout)
-        fut.add_done_callback(self._on_done)
         return fut
 
-    def _on_done(self, fut: asyncio.Future[Reply]) -> None:
+    def forget(self, fut: asyncio.Future[Reply]) -> None:
         """The caller gave up (cancelled): forget the request; a reply still on its way
         is then counted as late, never handed to anyone."""
-        if not fut.cancelled():
-            return
+        if not fut.done():
+            fut.cancel()
         pending = next((p for p in self._pending.values() if p.future is fut), None)
         if pending is not None:
             seq = pending.seq
@@ -206,9 +205,9 @@ class Transactions:
                 self.stats.retries += 1
                 if policy.backoff:
                     await asyncio.sleep(policy.backoff)
-            finally:
-                if not fut.done():  # cancelled while waiting: forget the request
-                    fut.cancel()
+            except asyncio.CancelledError:  # the caller was cancelled while waiting
+                self.forget(fut)
+                raise
         raise AssertionError("unreachable")  # pragma: no cover
 
     # -- receiving ----------------------------------------------------------------------------

@@ -356,8 +356,8 @@ async def test_stopped_stream_hands_over_to_the_fail_safe(channel: str) -> None:
             await s.start()
             s.set(yaw=15.0)
             await wait_for(lambda: emu.state.speed_control)
-            assert s._task is not None
-            s._task.cancel()  # the refresh dies, no release is sent
+            assert s._handle is not None
+            s._handle.cancel()  # the refresh dies (a hung process), no release is sent
             await asyncio.sleep(0.2)
             assert emu.state.speed_control  # still inside the fail-safe
             await wait_for(lambda: not emu.state.speed_control, timeout=1.0)

@@ -63,20 +63,27 @@ def _check_rate(rate_hz: object) -> float:
 
 
 class _Stream:
-    """The shared mechanics: a ticking task sending ``self._command()``."""
+    """The shared mechanics: a loop timer sending the current command every period.
+
+    A timer callback rather than a task with ``asyncio.sleep``: no future, no task switch
+    per refresh, and deadlines are absolute so the period does not drift.
+    """
 
     def __init__(self, gimbal: Gimbal, rate_hz: float) -> None:
         self._gimbal = gimbal
         self.rate_hz = _check_rate(rate_hz)
         self.period = 1.0 / self.rate_hz
         self.stats = StreamStats()
-        self._task: asyncio.Task[None] | None = None
+        self._handle: asyncio.TimerHandle | None = None
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._deadline = 0.0
+        self._started = False
         self._error: BaseException | None = None
         self._closed = False
 
     @property
     def running(self) -> bool:
-        return self._task is not None and not self._task.done()
+        return self._handle is not None
 
     @property
     def error(self) -> BaseException | None:
@@ -92,7 +99,7 @@ class _Stream:
             raise ClientClosedError("the stream is closed")
 
     async def start(self) -> None:
-        if self._task is not None:
+        if self._started:
             raise RuntimeError("stream already started")
         self._check()  # a stopped stream stays stopped: it must not take control again
         self._gimbal._check_usable()
@@ -101,39 +108,41 @@ class _Stream:
             # Two streams would fight over the same axes (or the same lens), each undoing
             # the other's command every period.
             raise RuntimeError(f"a {type(self).__name__} is already running on this client; stop it first")
+        self._started = True
         self._tick()  # the first command goes out now, not one period later
         self._check()
-        self._task = asyncio.get_running_loop().create_task(self._run(), name=type(self).__name__)
+        loop = asyncio.get_running_loop()
+        self._loop = loop
+        self._deadline = loop.time() + self.period
+        self._handle = loop.call_at(self._deadline, self._on_timer)
         self._gimbal._streams.add(self)  # type: ignore[arg-type]
 
-    async def _run(self) -> None:
-        loop = asyncio.get_running_loop()
-        period = self.period
-        deadline = loop.time() + period
-        while True:
-            delay = deadline - loop.time()
-            if delay > 0:
-                await asyncio.sleep(delay)
+    def _on_timer(self) -> None:
+        loop = self._loop
+        assert loop is not None
+        try:
             self._tick()
-            if self._error is not None:
-                return
-            deadline += period
-            now = loop.time()
-            if deadline < now - period:  # fell behind by more than a period: do not burst
-                missed = int((now - deadline) / period)
-                self.stats.overruns += missed
-                deadline += missed * period
+        except Exception as exc:  # a bug: stop (the gimbal's fail-safe takes over), keep the error
+            self._error = exc
+        if self._error is not None:
+            self._handle = None
+            return
+        period = self.period
+        self._deadline += period
+        now = loop.time()
+        if self._deadline < now - period:  # fell behind by more than a period: do not burst
+            missed = int((now - self._deadline) / period)
+            self.stats.overruns += missed
+            self._deadline += missed * period
+        self._handle = loop.call_at(self._deadline, self._on_timer)
 
     def _tick(self) -> None:
         raise NotImplementedError
 
-    async def _stop_task(self) -> None:
-        task, self._task = self._task, None
-        if task is not None and not task.done():
-            task.cancel()
-            # wait() does not raise the ticker's CancelledError; it raises only if *we* are
-            # cancelled meanwhile, which must propagate.
-            await asyncio.wait({task})
+    def _stop_timer(self) -> None:
+        handle, self._handle = self._handle, None
+        if handle is not None:
+            handle.cancel()
         self._gimbal._streams.discard(self)  # type: ignore[arg-type]
 
     async def stop(self) -> None:
@@ -221,7 +230,7 @@ class SpeedStream(_Stream):
             task.exception()  # retrieved: a caller that was cancelled meanwhile cannot
 
     async def _stop_and_release(self) -> None:
-        await self._stop_task()
+        self._stop_timer()
         if self._error is not None:
             raise fresh(self._error)
         g = self._gimbal
@@ -270,7 +279,7 @@ class FocusStream(_Stream):
         if self._closed:
             return
         self._closed = True
-        await self._stop_task()
+        self._stop_timer()
         if self._error is not None:
             raise fresh(self._error)
 
