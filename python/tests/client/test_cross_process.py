@@ -169,3 +169,35 @@ async def test_auto_tune_progress_over_slcan() -> None:
             seen = []
             final = await g.auto_tune(on_progress=seen.append, timeout=3.0)
             assert final.progress == 100 and len(seen) >= 3
+
+
+SYNC_SPEED_CLIENT = """
+import sys, time
+from djir import SyncGimbal
+with SyncGimbal.connect("slcan", sys.argv[1]) as g:
+    with g.speed_stream(rate_hz=20) as s:
+        s.set(yaw=20.0)
+        print("streaming", flush=True)
+        time.sleep(30)
+"""
+
+
+def test_ctrl_c_in_a_blocking_script_releases_speed_control() -> None:
+    with pty_emulator() as emu:
+        proc = subprocess.Popen(
+            [sys.executable, "-c", SYNC_SPEED_CLIENT, emu.pty_path],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert proc.stdout is not None and proc.stdout.readline().strip() == "streaming"
+            assert _wait(lambda: emu.state.velocity.yaw == 20.0, 2.0)
+            proc.send_signal(signal.SIGINT)
+            _, err = proc.communicate(timeout=5)
+            assert "KeyboardInterrupt" in err
+            assert not emu.state.speed_control and emu.state.velocity.yaw == 0.0
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
