@@ -139,3 +139,22 @@ async def test_garbled_slcan_lines_are_counted_and_survived() -> None:
             await asyncio.sleep(0.05)
             assert g.stats["transport"]["rx_errors"] == 2
             assert isinstance(await g.get_attitude(), Angles)
+
+
+async def test_adapter_vanishing_under_an_open_speed_stream() -> None:
+    with pty_emulator() as emu:
+        g = await Gimbal.connect("slcan", emu.pty_path, timeout=2.0)
+        try:
+            t0 = time.monotonic()
+            with pytest.raises(TransportError):
+                async with g.speed_stream(rate_hz=50) as s:
+                    s.set(yaw=10.0)
+                    await asyncio.sleep(0.1)
+                    emu.stop()  # cable pulled mid-stream
+                    await asyncio.sleep(0.1)
+                    assert not s.running and isinstance(s.error, TransportError)
+                    s.set(yaw=5.0)  # raises: the stream is dead, and says why
+            assert time.monotonic() - t0 < 1.5
+        finally:
+            await g.close()
+        assert g.closed
