@@ -240,6 +240,19 @@ async def test_cancelled_auto_tune_is_stopped(pair: tuple[Gimbal, Emulator]) -> 
     assert emu.state.autotune.status != AutoTuneState.RUNNING
 
 
+async def test_auto_tune_cancelled_while_starting_is_stopped(channel: str) -> None:
+    """Cancelled after the start command went out but before its acknowledgement came."""
+    with virtual_emulator(channel, autotune_duration_s=30.0) as emu:
+        async with Gimbal.connect("virtual", channel, timeout=SLACK) as g:
+            emu.configure(faults=Faults(delay=1.0, delay_s=0.2))  # a slow acknowledgement
+            task = asyncio.ensure_future(g.auto_tune())
+            await wait_for(lambda: emu.state.autotune.status == AutoTuneState.RUNNING)
+            task.cancel()
+            with pytest.raises(asyncio.CancelledError):
+                await task
+            await wait_for(lambda: emu.state.autotune.status != AutoTuneState.RUNNING)
+
+
 async def test_auto_tune_subscribe_all_pushes(pair: tuple[Gimbal, Emulator]) -> None:
     g, _emu = pair
     async with g.subscribe() as sub:

@@ -697,7 +697,14 @@ class Gimbal:
         tt = AutoTuneType.coerce("tune_type", _upper(tune_type))
         sub = self.subscribe(AutoTuneStatus)
         try:
-            await self._status(AutoTune(start=True, tune_type=tt))
+            try:
+                await self._status(AutoTune(start=True, tune_type=tt))
+            except GimbalRejectedError:
+                raise  # refused: nothing started
+            except BaseException:
+                # Cancelled, or no reply: the gimbal may well have started; stop it.
+                await asyncio.shield(self._stop_auto_tune_quietly())
+                raise
             loop = asyncio.get_running_loop()
             deadline = loop.time() + timeout
             try:
