@@ -713,7 +713,7 @@ class Gimbal:
                     if remaining <= 0:
                         raise TimeoutError
                     try:
-                        status = await asyncio.wait_for(sub.__anext__(), remaining)
+                        status = await sub.next(remaining)
                     except StopAsyncIteration:
                         break
                     p = AutoTuneProgress(status.status, status.progress, status.error_code)

@@ -69,27 +69,39 @@ class PushSubscription(Generic[P]):
         return self
 
     async def __anext__(self) -> P:
+        return await self.next(None)
+
+    async def next(self, timeout: float | None) -> P:
+        """The next push, waiting at most ``timeout`` seconds (None: no limit); the built-in
+        :class:`TimeoutError` then. ``StopAsyncIteration`` once the subscription has ended.
+
+        The wait is a plain loop timer, not ``asyncio.wait_for``, which before Python 3.12
+        could swallow a cancellation that arrived together with a push.
+        """
+        loop = asyncio.get_running_loop()
+        deadline = None if timeout is None else loop.time() + timeout
         while not self._buf:
             if self._end is not None:
                 if isinstance(self._end, StopAsyncIteration):
                     raise StopAsyncIteration
                 raise self._end
-            self._waiter = asyncio.get_running_loop().create_future()
+            if deadline is not None and loop.time() >= deadline:
+                raise TimeoutError(f"no push within {timeout} s")
+            waiter: asyncio.Future[None] = loop.create_future()
+            self._waiter = waiter
+            timer = None if deadline is None else loop.call_at(deadline, _wake, waiter)
             try:
-                await self._waiter
+                await waiter
             finally:
                 self._waiter = None
+                if timer is not None:
+                    timer.cancel()
         return self._buf.popleft()
 
     async def get(self, timeout: float | None = None) -> P:
         """The next push; the built-in :class:`TimeoutError` after ``timeout`` seconds;
         ``StopAsyncIteration`` once the subscription has ended."""
-        if timeout is None:
-            return await self.__anext__()
-        try:
-            return await asyncio.wait_for(self.__anext__(), timeout)
-        except asyncio.TimeoutError:  # a distinct class before Python 3.11
-            raise TimeoutError(f"no push within {timeout} s") from None
+        return await self.next(timeout)
 
     def close(self) -> None:
         """Stop receiving; a pending ``async for`` ends. Idempotent."""
@@ -102,6 +114,11 @@ class PushSubscription(Generic[P]):
 
     async def __aexit__(self, *exc: object) -> None:
         self.close()
+
+
+def _wake(waiter: asyncio.Future[None]) -> None:
+    if not waiter.done():
+        waiter.set_result(None)
 
 
 class Dispatcher:
