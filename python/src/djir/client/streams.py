@@ -3,7 +3,7 @@
 Why a stream: the gimbal drops speed control 0.5 s after the last 0E/01 command (its
 fail-safe). A one-off speed command therefore moves the gimbal for half a second; holding a
 speed means re-sending it. A stream re-sends the latest target at a fixed rate (default
-20 Hz, 50 ms, ten times inside the fail-safe) from a task the client owns, and on leaving
+20 Hz, 50 ms, ten times inside the fail-safe) from an event-loop timer the client owns, and on leaving
 the ``async with`` block -- normally, by exception or by cancellation -- sends zero speed
 and then releases control (ctrl bit 7 clear), waiting for the gimbal to acknowledge both.
 
