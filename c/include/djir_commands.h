@@ -155,7 +155,7 @@ extern "C" {
 
 /**
  * Degrees (or degrees/s, or seconds) to the wire's tenths, rounded to the nearest tenth
- * (ties to even, like Python's round()), checked against lo..hi (in tenths).
+ * (halves away from zero, like the Python package), checked against lo..hi (in tenths).
  * Returns DJIR_OK and sets *out, or DJIR_E_RANGE (also for NaN/infinity) or DJIR_E_ARG.
  * Cost: O(1), no libm.
  */

@@ -93,8 +93,6 @@ int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
 {
     double x;
     double limit;
-    double fl;
-    double frac;
     int32_t r;
     if (out == NULL) {
         return DJIR_E_ARG;
@@ -107,15 +105,12 @@ int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
     if (x > 2147483000.0 || x < -2147483000.0) {
         return DJIR_E_RANGE; /* outside int32 whatever lo/hi say */
     }
-    /* floor without libm: |x| fits an int32 here, so the cast is exact for the integer part */
-    fl = (double)(int32_t)x;
-    if (fl > x) {
-        fl -= 1.0;
-    }
-    frac = x - fl;
-    r = (int32_t)fl;
-    if (frac > 0.5 || (frac == 0.5 && (r % 2) != 0)) {
-        r += 1;
+    /* Halves away from zero, exactly as Python's round_half_away: floor(|x| + 0.5) with the
+       sign of x. |x| + 0.5 is positive and fits an int32 here, so the cast is that floor. */
+    if (x >= 0.0) {
+        r = (int32_t)(x + 0.5);
+    } else {
+        r = -(int32_t)(0.5 - x);
     }
     if (r < lo || r > hi) {
         return DJIR_E_RANGE;

@@ -229,11 +229,13 @@ static void test_commands(void)
     CHECK(djir_position_control_unpack(out, 7, &back) == DJIR_E_LENGTH);
     out[6] = 0x10; /* reserved ctrl bit */
     CHECK(djir_position_control_unpack(out, 8, &back) == DJIR_E_VALUE);
-    /* conversions: nearest tenth, ties to even, range and NaN refused */
+    /* conversions: nearest tenth, halves away from zero (as Python), range and NaN refused */
     CHECK(djir_deg_to_tenths(-180.0, &t16) == DJIR_OK && t16 == -1800);
     CHECK(djir_deg_to_tenths(180.04, &t16) == DJIR_OK && t16 == 1800);
     CHECK(djir_deg_to_tenths(180.06, &t16) == DJIR_E_RANGE);
-    CHECK(djir_deg_to_tenths(0.25, &t16) == DJIR_OK && t16 == 2);   /* 2.5 -> 2 */
+    CHECK(djir_deg_to_tenths(0.25, &t16) == DJIR_OK && t16 == 3);   /* 2.5 -> 3 (regression: was ties-to-even) */
+    CHECK(djir_deg_to_tenths(-0.25, &t16) == DJIR_OK && t16 == -3); /* -2.5 -> -3 */
+    CHECK(djir_seconds_to_tenths(0.05, &t8) == DJIR_OK && t8 == 1); /* 0.5 -> 1 (0.05 * 10 == 0.5 in binary) */
     CHECK(djir_deg_to_tenths(-0.35, &t16) == DJIR_OK && t16 == -4); /* -3.5 -> -4 (as Python) */
     CHECK(djir_dps_to_tenths(360.0, &t16) == DJIR_OK && t16 == 3600);
     CHECK(djir_seconds_to_tenths(25.6, &t8) == DJIR_E_RANGE);
@@ -245,7 +247,7 @@ static void test_commands(void)
         {
             int32_t big = 0;
             CHECK(djir_to_tenths(3e8, INT32_MIN, INT32_MAX, &big) == DJIR_E_RANGE); /* 3e9 tenths */
-            CHECK(djir_to_tenths(-12.25, INT32_MIN, INT32_MAX, &big) == DJIR_OK && big == -122);
+            CHECK(djir_to_tenths(-12.25, INT32_MIN, INT32_MAX, &big) == DJIR_OK && big == -123); /* -122.5 -> -123 */
         }
     }
     {
