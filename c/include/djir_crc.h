@@ -9,7 +9,7 @@
  * Table-driven. DJIR_CRC_SMALL_TABLES=1 selects 16-entry nibble tables (96 bytes of const
  * data instead of 1536) at about twice the cost per byte; it is the default on ARMv6-M and
  * ARMv8-M Baseline (Cortex-M0, M0+, M23), where flash is tightest; define it to 0 to get the
- * 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (4.5 KiB) for
+ * 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (3.5 KiB) for
  * about half the time per byte. Results are identical in every configuration.
  */
 #ifndef DJIR_CRC_H

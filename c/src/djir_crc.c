@@ -77,6 +77,7 @@ static const uint16_t crc16_table[256] = {
     0x4400u, 0x84C1u, 0x8581u, 0x4540u, 0x8701u, 0x47C0u, 0x4680u, 0x8641u,
     0x8201u, 0x42C0u, 0x4380u, 0x8341u, 0x4100u, 0x81C1u, 0x8081u, 0x4040u
 };
+#if !(defined(DJIR_CRC_FAST) && DJIR_CRC_FAST) /* the fast build uses crc32_slice[0], the same table */
 static const uint32_t crc32_table[256] = {
     0x00000000u, 0x77073096u, 0xEE0E612Cu, 0x990951BAu, 0x076DC419u, 0x706AF48Fu,
     0xE963A535u, 0x9E6495A3u, 0x0EDB8832u, 0x79DCB8A4u, 0xE0D5E91Eu, 0x97D2D988u,
@@ -122,6 +123,7 @@ static const uint32_t crc32_table[256] = {
     0x54DE5729u, 0x23D967BFu, 0xB3667A2Eu, 0xC4614AB8u, 0x5D681B02u, 0x2A6F2B94u,
     0xB40BBE37u, 0xC30C8EA1u, 0x5A05DF1Bu, 0x2D02EF8Du
 };
+#endif
 
 #if defined(DJIR_CRC_FAST) && DJIR_CRC_FAST
 
@@ -197,7 +199,7 @@ uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len)
 #endif
 
 #if defined(DJIR_CRC_FAST) && DJIR_CRC_FAST
-/* Slicing-by-4 (4 KiB more const data): four bytes per step, about twice as fast. */
+/* Slicing-by-4 (3 KiB more const data: slice 0 is the byte table): four bytes per step, about twice as fast. */
 static const uint32_t crc32_slice[4][256] = {
     {
         0x00000000u, 0x77073096u, 0xEE0E612Cu, 0x990951BAu, 0x076DC419u, 0x706AF48Fu,
@@ -390,7 +392,7 @@ uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
               crc32_slice[0][crc >> 24];
     }
     for (; i < len; i++) {
-        crc = (crc >> 8) ^ crc32_table[(crc ^ data[i]) & 0xFFu];
+        crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i]) & 0xFFu];
     }
     return crc;
 }
