@@ -119,32 +119,29 @@ int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
     return DJIR_OK;
 }
 
-int djir_deg_to_tenths(double degrees, int16_t *out)
+/* A symmetric ±limit (in tenths, within int16) conversion into an int16 field. */
+static int to_tenths16(double value, int32_t limit, int16_t *out)
 {
     int32_t v;
     int rc;
     if (out == NULL) {
         return DJIR_E_ARG;
     }
-    rc = djir_to_tenths(degrees, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT, &v);
+    rc = djir_to_tenths(value, -limit, limit, &v);
     if (rc == DJIR_OK) {
         *out = (int16_t)v;
     }
     return rc;
 }
 
+int djir_deg_to_tenths(double degrees, int16_t *out)
+{
+    return to_tenths16(degrees, DJIR_POSITION_LIMIT, out);
+}
+
 int djir_dps_to_tenths(double degrees_per_s, int16_t *out)
 {
-    int32_t v;
-    int rc;
-    if (out == NULL) {
-        return DJIR_E_ARG;
-    }
-    rc = djir_to_tenths(degrees_per_s, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT, &v);
-    if (rc == DJIR_OK) {
-        *out = (int16_t)v;
-    }
-    return rc;
+    return to_tenths16(degrees_per_s, DJIR_SPEED_LIMIT, out);
 }
 
 int djir_seconds_to_tenths(double seconds, uint8_t *out)
