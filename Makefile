@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: all setup demo test test-python lint test-c vectors bench clean
+.PHONY: all sysdeps setup demo test test-python lint test-c vectors bench clean
 
 all: test
 
@@ -18,12 +18,19 @@ $(STAMP): python/pyproject.toml
 
 setup: $(STAMP)
 
+## System packages (compilers, cmake, tshark, ...): installed with apt-get as root or through
+## sudo; otherwise one line names what is missing and how to install it (README, Prerequisites).
+## The list is tools/system-packages.txt.
+sysdeps:
+	@tools/install-system-deps.sh
+
 ## The README's main command: the emulator plus a scripted session against it.
 demo: setup
 	$(VENV)/bin/djir demo
 
-## The README's test command: lint, types, Python tests, C tests.
-test: setup lint test-python test-c
+## The README's test command: system packages, lint, types, Python tests (the cross-language
+## ones in python/tests/c included), the C suite.
+test: sysdeps setup lint test-python test-c
 
 lint: setup
 	cd python && ../$(VENV)/bin/ruff check src tests tools ../examples ../bench ../docs/snippets
@@ -34,9 +41,10 @@ lint: setup
 test-python: setup
 	cd python && ../$(PY) -m pytest -q
 
-## C library: build, vectors, sanitizers, fuzz smoke, cross-compile (see c/README.md).
+## C library: build, vectors, sanitizers, fuzz smoke, cross-compile (see c/README.md). Its
+## pytest part (python/tests/c) already ran in test-python, so this is `make -C c check`.
 test-c:
-	@if [ -f c/CMakeLists.txt ]; then $(MAKE) -C c test PYTHON=$(abspath $(PY)); else echo "c/: no C library yet"; fi
+	@if [ -f c/CMakeLists.txt ]; then $(MAKE) -C c check PYTHON=$(abspath $(PY)); else echo "c/: no C library yet"; fi
 
 ## Regenerate vectors/*.json from the Python reference (review the diff, then commit).
 vectors: setup

@@ -2,6 +2,8 @@
 #   make            build the library, djir-decode, tests, examples (build/)
 #   make test       everything CI runs: warning matrix, unit + vector tests, ASan+UBSan,
 #                   fuzz smoke, Cortex-M cross-compile + size report, cross-language pytest
+#   make check      the same without the cross-language pytest (the root `make test` runs
+#                   python/tests/c with the rest of the Python suite)
 #   make bench      reassembler instructions/byte (callgrind), flash and RAM figures
 #   make fuzz-long  run every fuzzer for FUZZ_SECONDS (default 3600) each
 
@@ -16,7 +18,7 @@ FUZZ_SECONDS ?= 3600
 SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 
 .PHONY: all build unit warnings sanitize fuzz-build fuzz-smoke fuzz-long cross size-check examples \
-        pytest test bench clean
+        pytest check test bench clean
 
 all: build
 
@@ -81,7 +83,10 @@ examples: build
 pytest: build
 	$(PYTHON) -m pytest ../python/tests/c -q
 
-test: warnings unit sanitize fuzz-smoke cross pytest
+check: warnings unit sanitize fuzz-smoke cross
+	@echo "c: all checks passed"
+
+test: check pytest
 	@echo "c: all tests passed"
 
 bench: build
