@@ -48,7 +48,8 @@ def test_missing_without_a_way_to_install_is_one_line_naming_packages_and_comman
     t0 = time.monotonic()
     r = _run(
         tmp_path,
-        "present sh  # a comment\nfoo-tools djir-no-such-command\nlibbar-dev /no/such/dir/*.a\nbaz py:djir_no_such_module\n",
+        "present sh  # a comment\nfoo-tools djir-no-such-command\n"
+        "libbar-dev /no/such/dir/*.a\nbaz py:djir_no_such_module\n",
         as_nobody=True,
     )
     assert time.monotonic() - t0 < 5
