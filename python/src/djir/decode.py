@@ -18,7 +18,15 @@ from .protocol.registry import command_from_fields, reply_from_fields
 from .protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
 from .protocol.stream import Reassembler, StreamError
 
-__all__ = ["DecodeDriver", "decode_lines", "dumps", "packet_from_object", "STATS_KEYS"]
+__all__ = [
+    "DecodeDriver",
+    "decode_lines",
+    "dumps",
+    "line_timestamp",
+    "with_timestamp",
+    "packet_from_object",
+    "STATS_KEYS",
+]
 
 STATS_KEYS = (
     "packets",
@@ -163,12 +171,29 @@ def decode_lines(lines: Iterable[str], *, stats: bool = False, max_len: int = MA
         else:
             parts = [item]
         for line in parts:
-            for obj in driver.feed_line(line):
-                yield dumps(obj)
+            objs = driver.feed_line(line)
+            if objs:
+                ts = line_timestamp(line)
+                for obj in objs:
+                    yield dumps(obj) if ts is None else with_timestamp(ts, dumps(obj))
     for obj in driver.finish():
         yield dumps(obj)
     if stats:
         yield dumps({"stats": driver.stats()})
+
+
+def line_timestamp(line: str) -> str | None:
+    """The timestamp of a candump log line, as written (``"1700000000.000100"``), or None
+    for every other input form. Every object a candump line produces carries it as ``ts``."""
+    text = line.strip(_WS)
+    if _CANDUMP.match(text) is None:
+        return None
+    return text[1 : text.index(")")]
+
+
+def with_timestamp(ts: str, line: str) -> str:
+    """``{"ts":"<ts>",...}``: the timestamp first, as a string so no digit is lost."""
+    return '{"ts":"' + ts + '",' + line[1:]
 
 
 def packet_from_object(obj: Mapping[str, Any]) -> Packet:

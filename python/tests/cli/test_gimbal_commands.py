@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -192,8 +193,17 @@ def test_verbose_logs_frames_on_stderr(djir: Any) -> None:
     r = djir("--sim", "-v", "--json", "angles", "--attitude")
     assert r.code == 0, r.err
     assert set(r.json()) == {"attitude"}  # stdout stays pure JSON
-    assert " tx 223#" in r.err and " rx 222#" in r.err
-    assert "cmd get_angles" in r.err and "reply get_angles" in r.err
+    # -v: candump -l lines, a log `djir decode` reads back
+    frames = [ln for ln in r.err.splitlines() if re.fullmatch(r"\(\d{10}\.\d{6}\) can0 22[23]#[0-9A-F]*", ln)]
+    assert any("223#" in ln for ln in frames) and any("222#" in ln for ln in frames)
+    decoded = djir("decode", "-", input="\n".join(frames) + "\n").json_lines()
+    assert [o["name"] for o in decoded if "name" in o][-2:] == ["get_angles", "get_angles"]
+    assert all(o["ts"] for o in decoded if "name" in o)
+    assert "get_angles" not in r.err and not [ln for ln in r.err.splitlines() if ln.startswith("#")]
+    # -vv: each packet the frames complete as a comment line
+    r = djir("--sim", "-vv", "--json", "angles", "--attitude")
+    assert r.code == 0, r.err
+    assert "# tx = cmd get_angles" in r.err and "# rx = reply get_angles" in r.err
 
 
 def test_against_djir_sim_pty_process(djir: Any, sim_process: Any) -> None:

@@ -62,3 +62,35 @@ def test_sniff_pretty_and_count(tmp_path: Path) -> None:
     out = r.out.strip().splitlines()
     assert len(out) == 1
     assert "position_control" in out[0] and "host→gimbal" in out[0] and "yaw=-45.0" in out[0]
+
+
+def test_sniff_candump_writes_a_log_that_can_utils_and_djir_decode_read(tmp_path: Path, djir: Any) -> None:
+    import re
+    import shutil
+
+    pkt = command_packet(PositionControl(yaw=12.5, time_for_action=1.0), seq=77).encode()
+    frames = segment(pkt)
+    payload = b"".join(_slcan(0x223, f) for f in frames) + _slcan(0x426, b"\x01")
+    r = _sniff(tmp_path, "--candump", "--duration", "2", payload=payload)
+    assert r.code == 0, r.err
+    lines = r.out.splitlines()
+    assert len(lines) == len(frames), r.out  # 0x426 is filtered out without --all
+    for line, frame in zip(lines, frames, strict=True):
+        m = re.fullmatch(r"\((\d{10})\.(\d{6})\) (\S+) 223#([0-9A-F]*)", line)
+        assert m, line
+        assert m.group(4) == frame.hex().upper()
+        assert abs(int(m.group(1)) - time.time()) < 60
+    decoded = djir("decode", "-", input=r.out).json_lines()
+    assert len(decoded) == 1 and decoded[0]["name"] == "position_control"
+    assert decoded[0]["fields"]["yaw"] == 12.5 and decoded[0]["seq"] == 77
+    assert decoded[0]["ts"] == lines[-1][1:18]
+    if shutil.which("log2long") is None:
+        raise AssertionError("can-utils is missing (tools/install-system-deps.sh installs it)")
+    # can-utils parses it as its own log format (log2long stops at the first line it cannot read)
+    conv = subprocess.run(["log2long"], input=r.out, capture_output=True, text=True, timeout=10)
+    assert conv.returncode == 0, conv.stderr
+    assert len(conv.stdout.splitlines()) == len(frames)
+    assert "223   [8]  AA" in conv.stdout.splitlines()[0]
+    # --all keeps the other IDs in the log
+    r = _sniff(tmp_path, "--candump", "--all", "--duration", "2", payload=payload)
+    assert r.out.splitlines()[-1].endswith(" 426#01")

@@ -420,7 +420,8 @@ def test_driver_output_does_not_depend_on_line_or_frame_boundaries(
     framed = _driver_objects(lines)
     stats = framed[-1]["stats"]
     assert stats.pop("foreign_frames") == sum(foreign[: len(pieces)])
-    ours = [o for o in framed[:-1] if o.get("error") != "foreign_id"]
+    # (objects from candump lines also carry the line's "ts"; the hex lines have none)
+    ours = [{k: v for k, v in o.items() if k != "ts"} for o in framed[:-1] if o.get("error") != "foreign_id"]
     expected = [{**o, "can_id": 0x222} if "can_id" in o else o for o in one_line[:-1]]
     assert ours == expected
     base = dict(one_line[-1]["stats"])

@@ -19,6 +19,7 @@ import can
 
 from ..decode import DecodeDriver
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
+from ._candump import candump_line, iface_name
 from ._exit import AdapterError
 from ._settings import BusConfig, Settings
 
@@ -75,27 +76,34 @@ def open_bus(cfg: BusConfig, *, receive_own_messages: bool = False) -> can.BusAB
 
 
 class FrameLogBus(can.BusABC):  # type: ignore[misc]
-    """Wraps a bus and logs every frame sent and received, and each packet they complete.
+    """Wraps a bus and logs every frame sent and received (candump ``-l`` lines), and with
+    ``packets`` each packet they complete (``# tx = ...`` comment lines).
 
     The log goes to stderr so ``--json`` output on stdout stays machine-readable.
     """
 
-    def __init__(self, inner: can.BusABC, out: TextIO | None = None) -> None:
+    def __init__(
+        self, inner: can.BusABC, out: TextIO | None = None, *, iface: str = "can0", packets: bool = True
+    ) -> None:
         self.inner = inner
         self.out = out or sys.stderr
+        self._iface = iface
+        self._packets = packets
         self._decoders = {"tx": DecodeDriver(), "rx": DecodeDriver()}
         self._t0 = time.monotonic()
         super().__init__(channel=getattr(inner, "channel_info", "log"))
         self.channel_info = f"log({getattr(inner, 'channel_info', '?')})"
 
     def _log(self, direction: str, msg: can.Message) -> None:
-        t = time.monotonic() - self._t0
-        ident = f"{msg.arbitration_id:08X}" if msg.is_extended_id else f"{msg.arbitration_id:03X}"
-        self.out.write(f"{t:9.4f} {direction} {ident}#{bytes(msg.data).hex().upper()}\n")
-        if not msg.is_extended_id and msg.arbitration_id in (HOST_TX_ID, GIMBAL_TX_ID):
+        # A candump -l line per frame (0x223 is always tx, 0x222 rx: the ID says the
+        # direction), so the log replays with canplayer and decodes with djir decode; with
+        # -vv each packet the frames complete follows as a comment line (# tx = ...).
+        ts = msg.timestamp if direction == "rx" and msg.timestamp else time.time()
+        self.out.write(candump_line(ts, self._iface, msg) + "\n")
+        if self._packets and not msg.is_extended_id and msg.arbitration_id in (HOST_TX_ID, GIMBAL_TX_ID):
             # One decoder per direction; replies pair with commands seen on the other one.
             for obj in self._decoders[direction].feed_line(f"{msg.arbitration_id:03X}#{bytes(msg.data).hex()}"):
-                self.out.write(f"{'':9} {direction} = {_summary(obj)}\n")
+                self.out.write(f"# {direction} = {_summary(obj)}\n")
         self.out.flush()
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
@@ -165,5 +173,5 @@ def bus_session(settings: Settings, *, receive_own_messages: bool = False) -> It
         bus = open_bus(cfg, receive_own_messages=receive_own_messages)
         stack.callback(bus.shutdown)
         if settings.verbose:
-            bus = FrameLogBus(bus)
+            bus = FrameLogBus(bus, iface=iface_name(cfg.channel), packets=settings.verbose > 1)
         yield bus

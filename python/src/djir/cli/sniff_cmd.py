@@ -21,6 +21,7 @@ from rich.markup import escape
 from ..decode import DecodeDriver, dumps
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
 from ._bus import bus_session
+from ._candump import candump_line, iface_name
 from ._output import console, err_console
 from ._settings import get_settings, global_options
 
@@ -69,17 +70,26 @@ def _short(value: Any) -> str:
 @click.option("--duration", "-d", type=click.FloatRange(0.0, min_open=True), help="Stop after this many seconds.")
 @click.option("--all", "show_all", is_flag=True, help="Also show frames on other IDs (no adapter filter).")
 @click.option("--stats", is_flag=True, help='End with a {"stats": ...} line of counters (as djir decode --stats).')
+@click.option(
+    "--candump",
+    "candump",
+    is_flag=True,
+    help="Write every frame as a candump -l log line instead (canplayer, Wireshark and djir decode read it).",
+)
 @global_options(subcommand=True)
-def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: bool) -> None:
+def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: bool, candump: bool) -> None:
     """Decode the live bus: every packet on 0x222/0x223 as it happens, until Ctrl-C.
 
     Only listens, never sends. With --json, one object per line exactly as `djir decode`
-    prints them (vectors/README.md). Without it, one readable line per packet.
+    prints them (vectors/README.md). Without it, one readable line per packet. With
+    --candump, one candump -l line per frame, "(1700000000.123456) can0 223#AA1A...", a log
+    that can-utils' canplayer replays and `djir decode` or Wireshark reads back.
     """
     settings = get_settings()
     driver = DecodeDriver()
     out = sys.stdout
-    human = None if settings.json else console()
+    human = None if settings.json or candump else console()
+    iface = iface_name(settings.bus_config().channel)
     packets = 0
     foreign = 0
     deadline = None if duration is None else time.monotonic() + duration
@@ -98,7 +108,7 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
                 bus.set_filters(OUR_FILTER)
             except (NotImplementedError, can.CanError):  # filtered in software below anyway
                 pass
-        if human is not None and not settings.json:
+        if human is not None or candump:
             err_console().print(f"[dim]listening on {escape(settings.bus_config().describe())}; Ctrl-C to stop[/]")
         try:
             while True:
@@ -114,14 +124,18 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
                     t0 = msg.timestamp
                 t = msg.timestamp - t0
                 ours = not msg.is_extended_id and msg.arbitration_id in (GIMBAL_TX_ID, HOST_TX_ID)
+                if candump and (ours or show_all):
+                    out.write(candump_line(msg.timestamp or time.time(), iface, msg) + "\n")
+                    out.flush()
                 if not ours:
                     foreign += 1
                     driver.foreign_frames += 1
-                    if show_all:
+                    if show_all and not candump:
                         show({"error": "foreign_id", "can_id": msg.arbitration_id}, t)
                     continue
                 for obj in driver.feed_line(f"{msg.arbitration_id:03X}#{bytes(msg.data).hex()}"):
-                    show(obj, t)
+                    if not candump:
+                        show(obj, t)
                     if "name" in obj:
                         packets += 1
                 if count is not None and packets >= count:
@@ -130,7 +144,9 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
             pass
     if stats:
         totals = driver.stats()
-        if settings.json:
+        if candump:
+            err_console().print("stats: " + " ".join(f"{k}={v}" for k, v in totals.items()))
+        elif settings.json:
             out.write(dumps({"stats": totals}) + "\n")
         elif human is not None:
             human.print("stats: " + " ".join(f"{k}={v}" for k, v in totals.items()))
