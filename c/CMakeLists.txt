@@ -11,6 +11,9 @@ option(DJIR_BUILD_TOOLS "Build the djir-decode conformance driver" ON)
 option(DJIR_BUILD_TESTS "Build the unit and vector tests" ON)
 option(DJIR_BUILD_EXAMPLES "Build the SocketCAN and slcan examples" ON)
 option(DJIR_WERROR "Treat warnings as errors" ON)
+option(DJIR_NO_DOUBLE "Leave out the double unit-conversion helpers (no floating point; for cores without a double FPU)" OFF)
+# BUILD_SHARED_LIBS=ON builds libdjir.so (soname libdjir.so.<major>, or .so.0.<minor> while
+# the major version is 0) exporting the djir_* API only (cmake/djir.map).
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -48,12 +51,33 @@ set(DJIR_HEADERS
   include/djir_message.h
   include/djir_client.h)
 
-add_library(djir STATIC ${DJIR_SOURCES})
+add_library(djir ${DJIR_SOURCES})
 add_library(djir::djir ALIAS djir)
+# Installed headers live in include/djir/: both #include "djir.h" and #include <djir/djir.h> work.
 target_include_directories(djir PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/djir>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/djir>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(djir PRIVATE ${DJIR_WARNINGS})
+if(DJIR_NO_DOUBLE)
+  target_compile_definitions(djir PUBLIC DJIR_NO_DOUBLE=1)
+endif()
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(DJIR_SOVERSION "0.${PROJECT_VERSION_MINOR}")
+else()
+  set(DJIR_SOVERSION "${PROJECT_VERSION_MAJOR}")
+endif()
+set_target_properties(djir PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${DJIR_SOVERSION})
+get_target_property(DJIR_TYPE djir TYPE)
+if(DJIR_TYPE STREQUAL "SHARED_LIBRARY")
+  if(APPLE)
+    target_link_options(djir PRIVATE "LINKER:-exported_symbols_list,${CMAKE_CURRENT_SOURCE_DIR}/cmake/djir.exp")
+  elseif(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    # Only the public API (every djir_* function) is exported; the rest stays local.
+    target_link_options(djir PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/cmake/djir.map")
+    set_property(TARGET djir APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/djir.map)
+  endif()
+endif()
 if(DJIR_CRC_SMALL_TABLES)
   target_compile_definitions(djir PRIVATE DJIR_CRC_SMALL_TABLES=1)
 endif()
@@ -64,7 +88,12 @@ set_target_properties(djir PROPERTIES PUBLIC_HEADER "${DJIR_HEADERS}")
 
 install(TARGETS djir EXPORT djirTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/djir)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../LICENSE)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/djir)
+endif()
 install(EXPORT djirTargets NAMESPACE djir:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)
 configure_package_config_file(cmake/djirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/djirConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)
@@ -74,6 +103,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/djirConfig.cmake ${CMAKE_CURRENT_BINAR
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)
 # Relocatable: the prefix is found from the .pc file's own location (cmake --install --prefix).
 file(RELATIVE_PATH DJIR_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+set(DJIR_PC_CFLAGS "")
+if(DJIR_NO_DOUBLE)
+  set(DJIR_PC_CFLAGS " -DDJIR_NO_DOUBLE=1")
+endif()
 configure_file(cmake/djir.pc.in ${CMAKE_CURRENT_BINARY_DIR}/djir.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/djir.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -153,6 +153,17 @@ extern "C" {
 
 /* --- unit conversions ------------------------------------------------------------------- */
 
+/*
+ * These take and return `double`. On cores without a double-precision FPU (Cortex-M0/M0+
+ * have no FPU, Cortex-M4F's is single precision) every double operation is a call into the
+ * compiler's soft-float routines (__aeabi_dmul, __aeabi_dadd, __aeabi_d2iz, ...: roughly
+ * 1-2 KiB of flash), linked as soon as anything in djir_commands.o is used unless the build
+ * uses -ffunction-sections -Wl,--gc-sections and never calls them. Build with
+ * DJIR_NO_DOUBLE defined (CMake: -DDJIR_NO_DOUBLE=ON) to leave them out entirely: the
+ * message structs hold the wire's integer tenths (yaw = 32 is 3.2 degrees), and the
+ * pack functions check their ranges, so firmware needs no floating point at all.
+ */
+#ifndef DJIR_NO_DOUBLE
 /**
  * Degrees (or degrees/s, or seconds) to the wire's tenths, rounded to the nearest tenth
  * (halves away from zero, like the Python package), checked against lo..hi (in tenths).
@@ -168,6 +179,7 @@ int djir_dps_to_tenths(double degrees_per_s, int16_t *out);
 int djir_seconds_to_tenths(double seconds, uint8_t *out);
 /** Tenths (of a degree, degree/s or second) to the real value: tenths / 10.0. O(1). */
 double djir_tenths_to_deg(int32_t tenths);
+#endif /* DJIR_NO_DOUBLE */
 
 /* --- 0E/00 position control ------------------------------------------------------------- */
 #define DJIR_POSITION_CONTROL_LEN 8u

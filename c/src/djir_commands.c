@@ -89,6 +89,7 @@ static int in_range(int32_t v, int32_t lo, int32_t hi)
 
 /* --- unit conversions ---------------------------------------------------------------------- */
 
+#ifndef DJIR_NO_DOUBLE
 int djir_to_tenths(double value, int32_t lo, int32_t hi, int32_t *out)
 {
     double x;
@@ -162,6 +163,7 @@ double djir_tenths_to_deg(int32_t tenths)
 {
     return (double)tenths / 10.0;
 }
+#endif /* DJIR_NO_DOUBLE */
 
 /* --- 0E/00 position control ------------------------------------------------------------- */
 

@@ -22,6 +22,7 @@ def test_install_find_package_pkg_config_and_copied_sources(tmp_path: Path) -> N
     )
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     assert "find_package, pkg-config and copied sources all print the sample packet" in res.stdout
+    assert "<djir/djir.h>, the installed LICENSE and the shared library (libdjir.so.0." in res.stdout
     prefix = tmp_path / "prefix"
     assert (prefix / "include" / "djir" / "djir.h").exists()
     assert list(prefix.glob("lib*/**/cmake/djir/djirConfig.cmake")), "no CMake package config installed"
