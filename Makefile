@@ -5,8 +5,12 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+# The firmware package managers' tools (PlatformIO, ESP-IDF component manager) live apart
+# from .venv: they pin their own versions of click, rich, pydantic, ...
+FWVENV := .venv-firmware
+FWSTAMP := $(FWVENV)/.installed
 
-.PHONY: all sysdeps setup demo test test-python lint test-c vectors bench clean
+.PHONY: all sysdeps setup firmware-tools demo test test-python lint test-c vectors bench clean
 
 all: test
 
@@ -17,6 +21,14 @@ $(STAMP): python/pyproject.toml
 	touch $(STAMP)
 
 setup: $(STAMP)
+
+$(FWSTAMP): tools/firmware/requirements.txt
+	$(PYTHON) -m venv $(FWVENV)
+	$(FWVENV)/bin/python -m pip install --quiet --upgrade pip
+	$(FWVENV)/bin/python -m pip install --quiet -r tools/firmware/requirements.txt
+	touch $(FWSTAMP)
+
+firmware-tools: $(FWSTAMP)
 
 ## System packages (compilers, cmake, tshark, ...): installed with apt-get as root or through
 ## sudo; otherwise one line names what is missing and how to install it (README, Prerequisites).
@@ -30,7 +42,7 @@ demo: setup
 
 ## The README's test command: system packages, lint, types, Python tests (the cross-language
 ## ones in python/tests/c included), the C suite.
-test: sysdeps setup lint test-python test-c
+test: sysdeps setup firmware-tools lint test-python test-c
 
 lint: setup
 	cd python && ../$(VENV)/bin/ruff check src tests tools ../examples ../bench ../docs/snippets
@@ -54,4 +66,4 @@ bench: setup
 	$(PY) bench/run.py
 
 clean:
-	rm -rf $(VENV) build c/build
+	rm -rf $(VENV) $(FWVENV) build c/build

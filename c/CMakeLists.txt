@@ -1,5 +1,13 @@
 # libdjir: the DJI R SDK CAN protocol in C99. See README.md.
 cmake_minimum_required(VERSION 3.13)
+
+# As an ESP-IDF component (idf_component.yml; docs/firmware.md): just the library.
+if(ESP_PLATFORM)
+  file(GLOB DJIR_IDF_SOURCES ${CMAKE_CURRENT_LIST_DIR}/src/*.c)
+  idf_component_register(SRCS ${DJIR_IDF_SOURCES} INCLUDE_DIRS include)
+  return()
+endif()
+
 project(djir VERSION 0.1.0 LANGUAGES C)
 
 include(GNUInstallDirs)
@@ -91,9 +99,7 @@ install(TARGETS djir EXPORT djirTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/djir)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../LICENSE)
-  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/../LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/djir)
-endif()
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/djir)
 install(EXPORT djirTargets NAMESPACE djir:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)
 configure_package_config_file(cmake/djirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/djirConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/djir)

@@ -8,8 +8,9 @@
  *
  * Table-driven. DJIR_CRC_SMALL_TABLES=1 selects 16-entry nibble tables (96 bytes of const
  * data instead of 1536) at about twice the cost per byte; it is the default on ARMv6-M and
- * ARMv8-M Baseline (Cortex-M0, M0+, M23), where flash is tightest; define it to 0 to get the
- * 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (3.5 KiB) for
+ * ARMv8-M Baseline (Cortex-M0, M0+, M23), where flash is tightest, and on AVR, where const
+ * data is copied to RAM (the 256-entry tables would take 1.5 KiB of an Uno's 2 KiB); define
+ * it to 0 to get the 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (3.5 KiB) for
  * about half the time per byte. Results are identical in every configuration.
  */
 #ifndef DJIR_CRC_H
@@ -22,7 +23,7 @@ extern "C" {
 #endif
 
 #ifndef DJIR_CRC_SMALL_TABLES
-#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_8M_BASE__)
+#if defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_8M_BASE__) || defined(__AVR__)
 #define DJIR_CRC_SMALL_TABLES 1
 #else
 #define DJIR_CRC_SMALL_TABLES 0
