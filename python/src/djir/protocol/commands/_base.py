@@ -198,6 +198,25 @@ def raw_tenths(value: float) -> int:
     return round_half_away(value * 10)
 
 
+def format_version(version: int) -> str:
+    """0xAABBCCDD as ``"AA.BB.CC.DD"`` (each byte in two decimal digits)."""
+    return ".".join(f"{b:02d}" for b in version.to_bytes(4, "big"))
+
+
+def parse_version(field: str, value: object) -> int:
+    """Accept an integer or an ``"AA.BB.CC.DD"`` string."""
+    if isinstance(value, str):
+        parts = value.split(".")
+        try:
+            nums = [int(p, 10) for p in parts]
+        except ValueError:
+            nums = []
+        if len(nums) != 4 or not all(0 <= n <= 255 for n in nums):
+            raise FieldRangeError(field, value, "AA.BB.CC.DD with each part 0..255")
+        return int.from_bytes(bytes(nums), "big")
+    return check_int(field, value, 0, 0xFFFFFFFF)
+
+
 def need_len(name: str, data: bytes, *lengths: int) -> None:
     if len(data) not in lengths:
         want = " or ".join(str(n) for n in lengths)

@@ -1,4 +1,5 @@
-"""0E/0B and 0E/0C: user parameters as TLV lists.
+"""0E/0B and 0E/0C: user parameters as TLV lists (hand-written: variable-length lists;
+declared in :mod:`djir.protocol.spec`, :class:`RollMode` is generated).
 
 Each TLV is ``id: uint8 | length: uint8 | value``. (The 0x0C table prints a 2-byte length;
 firmware uses one byte.) Known IDs decode to typed parameters; any other ID, or a known ID
@@ -13,24 +14,14 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from ...errors import DecodeError, FieldRangeError
-from ._base import Command, DjirEnum, Reply, ReturnCode, check_bool, check_int, enum_field, set_field, to_json
+from ._base import Command, Reply, ReturnCode, check_bool, check_int, enum_field, set_field, to_json
+from ._generated import RollMode as RollMode
 
 GIMBAL = 0x0E
 
 PARAM_TABLE = 0x00
 FOLLOW_FUNCTION = 0x22
 MOTOR_FUNCTION = 0x23
-
-
-class RollMode(DjirEnum):
-    THREE_AXIS = 0
-    TWO_AXIS = 1
-    ROLL_360 = 2
-    ROLL_360_3D = 3
-
-    @classmethod
-    def max_value(cls) -> int:
-        return 7  # bits 5..3 of TLV 0x22
 
 
 @dataclass(frozen=True)
