@@ -280,6 +280,38 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
     return out
 
 
+def _dunder_methods(m: S.MessageSpec) -> list[str]:
+    fs = m.fields
+    params = ", ".join(f"{f.name}: {_py_type(f)} = {_py_default(f)}" for f in fs)
+    d = "{" + ", ".join(f'"{f.name}": {f.name}' for f in fs) + "}"
+    mine = "(" + "".join(f"self.{f.name}, " for f in fs) + ")"
+    theirs = "(" + "".join(f"other.{f.name}, " for f in fs) + ")"
+    rep = ", ".join(f"{f.name}={{self.{f.name}!r}}" for f in fs)
+    return [
+        "",
+        f"    def __init__(self, {params}) -> None:",
+        f"        _set(self, '__dict__', {d})",
+        "        self.__post_init__()",
+        "",
+        "    def __repr__(self) -> str:",
+        f'        return f"{{type(self).__qualname__}}({rep})"',
+        "",
+        "    def __eq__(self, other: object) -> bool:",
+        "        if other.__class__ is not self.__class__:",
+        "            return NotImplemented",
+        f"        return {mine} == {theirs}  # type: ignore[attr-defined]",
+        "",
+        "    def __hash__(self) -> int:",
+        f"        return hash({mine})",
+        "",
+        "    def __setattr__(self, name: str, value: object) -> None:",
+        '        raise FrozenInstanceError(f"cannot assign to field {name!r}")',
+        "",
+        "    def __delattr__(self, name: str) -> None:",
+        '        raise FrozenInstanceError(f"cannot delete field {name!r}")',
+    ]
+
+
 _MIXINS = {"CameraStatusReply": "CameraStatusReplyMixin"}
 _MODULE_PATH = {
     "gimbal": "djir.protocol.commands.gimbal",
@@ -289,7 +321,7 @@ _MODULE_PATH = {
 
 
 def gen_python() -> str:
-    L: list[str] = [f"# {STAMP}"]
+    L: list[str] = [f"# {STAMP}", "# ruff: noqa: E501"]
     L += [
         '"""Codecs of every plain message and the enumerations, generated from the declaration.',
         "",
@@ -304,8 +336,8 @@ def gen_python() -> str:
         "from __future__ import annotations",
         "",
         "import struct",
-        "from dataclasses import dataclass",
-        "from typing import Any, ClassVar",
+        "from dataclasses import FrozenInstanceError, dataclass",
+        "from typing import TYPE_CHECKING, Any, ClassVar",
         "",
         "from ...errors import DecodeError, FieldRangeError",
         "from ._base import (",
@@ -328,6 +360,17 @@ def gen_python() -> str:
         "",
         "_new = object.__new__",
         "_set = object.__setattr__",
+        "",
+        "if TYPE_CHECKING:",
+        "    codec = dataclass",
+        "else:",
+        "",
+        "    def codec(**_: object) -> Any:",
+        '        """``dataclass(frozen=True)`` as type checkers see it; at run time only the field',
+        "        processing (``dataclasses.fields``, ``replace``, ``asdict`` work), since each class",
+        "        below spells out the methods ``dataclass`` would otherwise compile at import (about",
+        '        1 ms a class): ``__init__``, ``__repr__``, ``__eq__``, ``__hash__`` and the frozen setters."""',
+        "        return dataclass(init=False, repr=False, eq=False)",
         "",
     ]
     names: list[str] = []
@@ -358,7 +401,7 @@ def gen_python() -> str:
         base = {"command": "Command", "reply": "Reply", "push": "Push"}[m.kind]
         if m.cls in _MIXINS:
             base += f", {_MIXINS[m.cls]}"
-        L += ["", f"{sname} = struct.Struct({_struct_fmt(m)!r})", "", "", "@dataclass(frozen=True)"]
+        L += ["", f"{sname} = struct.Struct({_struct_fmt(m)!r})", "", "", "@codec(frozen=True)"]
         L.append(f"class {m.cls}({base}):")
         doc = "\n".join(("    " + x) if x else x for x in m.doc.split("\n")).lstrip()
         L.append(f'    """{doc}"""' if "\n" not in m.doc else f'    """{doc}\n    """')
@@ -373,6 +416,7 @@ def gen_python() -> str:
         L.append("")
         for f in m.fields:
             L.append(f"    {f.name}: {_py_type(f)} = {_py_default(f)}")
+        L += _dunder_methods(m)
         L += ["", "    def __post_init__(self) -> None:"]
         L += [f"        {x}" for x in _validate_lines(m)]
         for p in m.parts:
@@ -400,6 +444,21 @@ def gen_python() -> str:
                     L.append(f'            "{f.name}": self.{f.name},')
             L.append("        }")
         L.append("")
+    L += [
+        "",
+        "#: The registry rows of the declaration (djir.protocol.spec.COMMANDS), so that",
+        "#: djir.protocol.registry needs no import of the declaration at run time: cmd_set, cmd_id,",
+        "#: name, summary, command classes, reply classes, push, read, decoder, reply decoder.",
+        "REGISTRY_ROWS: tuple[",
+        "    tuple[int, int, str, str, tuple[str, ...], tuple[str, ...], bool, bool, str | None, str | None], ...",
+        "] = (",
+    ]
+    for c in S.COMMANDS:
+        row = (c.cmd_set, c.cmd_id, c.name, c.summary, c.commands, c.replies)
+        row += (c.push, c.read, c.decoder, c.reply_decoder)
+        L.append(f"    {row!r},")
+    L += [")"]
+    names.append("REGISTRY_ROWS")
     L += ["", "__all__ = ["] + [f'    "{n}",' for n in names] + ["]", ""]
     # Drop doubled blank lines after class bodies (ruff format's layout: two between top-level).
     text = "\n".join(L)

@@ -1,16 +1,17 @@
 """djir: the DJI R SDK protocol for RS-series gimbals, in pure Python.
 
 Not affiliated with or endorsed by DJI.
+
+The package is lazy (as python-can is): ``import djir`` or ``import djir.protocol`` loads
+neither python-can nor asyncio nor the client; the client names below (:class:`Gimbal`,
+:class:`SyncGimbal`, ...) are imported on first use.
 """
 
-from .client import (
-    AngleLimits,
-    Angles,
-    Gimbal,
-    RetryPolicy,
-    Stiffness,
-    SyncGimbal,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
 from .errors import (
     AutoTuneFailedError,
     ClientClosedError,
@@ -28,7 +29,20 @@ from .errors import (
     UnknownCommandError,
 )
 
+if TYPE_CHECKING:
+    from .client import AngleLimits, Angles, Gimbal, RetryPolicy, Stiffness, SyncGimbal
+
 __version__ = "0.1.0"
+
+#: Names imported from a submodule on first access (module ``__getattr__``, PEP 562).
+_LAZY = {
+    "Gimbal": ".client",
+    "SyncGimbal": ".client",
+    "RetryPolicy": ".client",
+    "Angles": ".client",
+    "AngleLimits": ".client",
+    "Stiffness": ".client",
+}
 
 __all__ = [
     "__version__",
@@ -53,3 +67,16 @@ __all__ = [
     "AngleLimits",
     "Stiffness",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

@@ -1,7 +1,8 @@
 """The one table: what is CmdSet X / CmdID Y, how is its command encoded, how is its reply decoded.
 
-Every codec is listed here once. Code that needs to dispatch on CmdSet/CmdID (the decode
-driver, the emulator, the client) looks it up here and nowhere else.
+Built from the declaration (:data:`djir.protocol.spec.COMMANDS`). Code that needs to
+dispatch on CmdSet/CmdID (the decode driver, the emulator, the client) looks it up here and
+nowhere else.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from .commands import camera as cam
 from .commands import gimbal as g
 from .commands import user_params as up
 from .commands._base import Command, Reply, ReturnCode, StatusReply
+from .commands._generated import REGISTRY_ROWS
 
 __all__ = [
     "CommandSpec",
@@ -46,74 +48,41 @@ class CommandSpec:
     #: The reply codec classes (several when a byte of the body selects a layout); empty
     #: when the command is never answered.
     replies: tuple[type[Reply], ...] = ()
+    #: A read: sending it twice has the effect of sending it once (safe to retry).
+    read: bool = False
 
     @property
     def key(self) -> tuple[int, int]:
         return (self.cmd_set, self.cmd_id)
 
 
-def _spec(
-    cls: type[Command],
-    summary: str,
-    reply: Callable[[bytes], Reply] | None,
-    *,
-    decoder: Callable[[bytes], Command] | None = None,
-    also: tuple[type[Command], ...] = (),
-    push: bool = False,
-    replies: tuple[type[Reply], ...] | None = None,
-) -> CommandSpec:
-    if replies is None:
-        owner = getattr(reply, "__self__", None)
-        replies = (owner,) if isinstance(owner, type) and issubclass(owner, Reply) else ()
-    return CommandSpec(
-        cls.CMD_SET,
-        cls.CMD_ID,
-        cls.NAME,
-        summary,
-        (cls, *also),
-        decoder or cls.decode,
-        reply,
-        push,
-        replies,
-    )
+def _codec(name: str) -> Any:
+    for module in (g, up, cam):
+        if hasattr(module, name):
+            return getattr(module, name)
+    if name == "StatusReply":
+        return StatusReply
+    raise LookupError(f"the declaration names {name}, which no codec module defines")
 
 
-_SPECS = [
-    _spec(g.PositionControl, "move to angles (absolute or incremental) over a time", StatusReply.decode),
-    _spec(g.SpeedControl, "rotate at speeds; control lapses 0.5 s after the last command", StatusReply.decode),
-    _spec(g.GetAngles, "read attitude or joint angles", g.AnglesReply.decode),
-    _spec(g.SetAngleLimits, "set angle limits", StatusReply.decode),
-    _spec(g.GetAngleLimits, "read angle limits", g.AngleLimitsReply.decode),
-    _spec(g.SetMotorStiffness, "set motor stiffness (pitch, roll, yaw)", StatusReply.decode),
-    _spec(g.GetMotorStiffness, "read motor stiffness (pitch, yaw, roll)", g.MotorStiffnessReply.decode),
-    _spec(g.SetPush, "enable or disable the parameter push", StatusReply.decode),
-    _spec(g.ParameterPush, "parameter push from the gimbal", None, push=True),
-    _spec(g.ModuleVersion, "read a module's version (or announce the host's)", g.ModuleVersionReply.decode),
-    _spec(
-        g.JoystickControl,
-        "joystick or dial input",
-        None,
-        decoder=g.decode_external_control,
-        also=(g.DialControl,),
-    ),
-    _spec(up.GetUserParams, "read user parameters (TLV)", up.UserParamsReply.decode),
-    _spec(up.SetUserParams, "write user parameters (TLV)", up.UserParamsReply.decode),
-    _spec(g.SetOperatingMode, "set landscape/portrait orientation", StatusReply.decode),
-    _spec(g.RecenterSelfieFollow, "recenter, selfie, or set a follow mode", StatusReply.decode),
-    _spec(g.AutoTune, "start or stop auto-tune", StatusReply.decode),
-    _spec(g.AutoTuneStatus, "auto-tune progress push from the gimbal", None, push=True),
-    _spec(g.ActiveTrack, "toggle ActiveTrack", StatusReply.decode),
-    _spec(
-        g.FocusCalibrate,
-        "focus motor: set position, calibrate, read position",
-        g.decode_focus_reply,
-        decoder=g.decode_focus_motor,
-        also=(g.FocusSetPosition, g.FocusGetPosition),
-        replies=(g.FocusCalibrateReply, g.FocusPositionReply),
-    ),
-    _spec(cam.CameraControl, "camera shutter, recording, centre focus", StatusReply.decode),
-    _spec(cam.GetCameraStatus, "camera recording state", cam.CameraStatusReply.decode),
-]
+def _from_declaration(row: tuple[Any, ...]) -> CommandSpec:
+    cmd_set, cmd_id, name, summary, command_names, reply_names, push, read, decoder_name, reply_decoder_name = row
+    commands = tuple(_codec(c) for c in command_names)
+    module = next(m for m in (g, up, cam) if hasattr(m, command_names[0]))
+    replies: tuple[type[Reply], ...] = tuple(_codec(r) for r in reply_names)
+    if reply_decoder_name is not None:
+        reply_decoder: Callable[[bytes], Reply] | None = getattr(module, reply_decoder_name)
+    elif replies:
+        reply_decoder = replies[0].decode
+    else:
+        reply_decoder = None
+    decoder = getattr(module, decoder_name) if decoder_name is not None else commands[0].decode
+    return CommandSpec(cmd_set, cmd_id, name, summary, commands, decoder, reply_decoder, push, replies, read)
+
+
+#: One entry per CmdSet/CmdID of the declaration (:data:`djir.protocol.spec.COMMANDS`, as
+#: generated into ``REGISTRY_ROWS``: the declaration itself is not imported at run time).
+_SPECS = [_from_declaration(row) for row in REGISTRY_ROWS]
 
 #: (cmd_set, cmd_id) to spec.
 REGISTRY: dict[tuple[int, int], CommandSpec] = {s.key: s for s in _SPECS}
