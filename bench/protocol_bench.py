@@ -7,7 +7,11 @@ CAN-frame-sized chunks (8 bytes, as a bus delivers them) and in 64 KiB chunks; a
 encoded per second (typed command to framed bytes). Target: >= 3 MB/s decode (a saturated
 1 Mbit/s bus carries about 60 kB/s of packet bytes), aim 10.
 
-Usage: ``bench/protocol_bench.py [--seconds S]`` (each figure is the best of 5 runs).
+The first figures are issue 14's target: typed decode of what a host receives (gimbal
+replies and pushes as 8-byte CAN frames on 0x222, other nodes' frames mixed in), >= 10 MB/s
+through ``FrameReceiver.feed_frames``, with a printed verdict.
+
+Usage: ``bench/protocol_bench.py [--size BYTES]`` (each figure is the best of several runs).
 """
 
 from __future__ import annotations
@@ -19,10 +23,16 @@ from collections.abc import Callable
 
 from djir.decode import decode_lines
 from djir.protocol import (
+    GIMBAL_TX_ID,
+    AngleLimitsReply,
     AnglesReply,
     AngleType,
+    AutoTuneState,
+    AutoTuneStatus,
+    FrameReceiver,
     GetAngles,
     JoystickControl,
+    MotorStiffnessReply,
     Packet,
     ParameterPush,
     PositionControl,
@@ -34,7 +44,11 @@ from djir.protocol import (
     command_packet,
     decode,
     reply_packet,
+    segment,
 )
+
+#: Issue 14's target for typed decode of gimbal traffic fed as CAN frames.
+TARGET_GIMBAL_MBS = 10.0
 
 
 def realistic_stream(total: int = 1 << 20, seed: int = 1) -> bytes:
@@ -153,10 +167,86 @@ def bench_driver(stream: bytes) -> tuple[float, float]:
     return len(stream) / elapsed / 1e6, len(lines) / elapsed
 
 
+def gimbal_frames(total: int = 1 << 20, seed: int = 2) -> tuple[list[tuple[int, bytes]], int]:
+    """What a host receives: replies (latest layout) and pushes from the gimbal, cut into
+    8-byte CAN frames on 0x222, with other nodes' frames mixed in (an RS 5 broadcasts on
+    0x426, a Focus Wheel talks on 0x530): about one foreign frame in eight. Returns the
+    frames and the number of gimbal packet bytes they carry."""
+    rng = random.Random(seed)
+    frames: list[tuple[int, bytes]] = []
+    nbytes = 0
+    seq = 3
+    while nbytes < total:
+        seq = seq + 1 if seq < 0xFFFD else 3
+        r = rng.random()
+        if r < 0.35:
+            reply = AnglesReply(ReturnCode.SUCCESS, AngleType.ATTITUDE, rng.randint(-1800, 1800) / 10, 0.5, -12.3)
+            p = reply_packet(0x0E, 0x02, reply, seq)
+        elif r < 0.60:
+            p = reply_packet(0x0E, 0x01, StatusReply(), seq)
+        elif r < 0.85:
+            push = ParameterPush(yaw=rng.randint(-1800, 1800) / 10, pitch=-2.0, pitch_max=145, roll_stiffness=40)
+            p = command_packet(push, seq, 0x00)
+        elif r < 0.92:
+            p = reply_packet(0x0E, 0x04, AngleLimitsReply(ReturnCode.SUCCESS, 145, 55, 179, 179, 30, 30), seq)
+        elif r < 0.97:
+            p = reply_packet(0x0E, 0x06, MotorStiffnessReply(ReturnCode.SUCCESS, 40, 50, 30), seq)
+        else:
+            p = command_packet(AutoTuneStatus(AutoTuneState.RUNNING, rng.randint(0, 100), 0), seq, 0x00)
+        raw = p.encode()
+        nbytes += len(raw)
+        for data in segment(raw):
+            frames.append((GIMBAL_TX_ID, data))
+            if rng.random() < 0.125:
+                frames.append((rng.choice((0x426, 0x530)), rng.randbytes(8)))
+    return frames, nbytes
+
+
+def bench_gimbal_typed(frames: list[tuple[int, bytes]], nbytes: int, batch: int) -> tuple[float, int]:
+    """Typed decode of gimbal traffic: frames in, typed messages out. ``batch`` frames go to
+    ``FrameReceiver.feed_frames`` at once (what one read of a bus driver returns); batch 1
+    is the frame-by-frame ``feed_frame`` path."""
+    batches = [frames[i : i + batch] for i in range(0, len(frames), batch)]
+    count = 0
+
+    def run() -> float:
+        nonlocal count
+        rx = FrameReceiver()
+        count = 0
+        t0 = time.perf_counter()
+        if batch == 1:
+            for can_id, data in frames:
+                for ev in rx.feed_frame(can_id, data):
+                    if type(ev) is Packet:
+                        if decode(ev).message is not None:
+                            count += 1
+        else:
+            for chunk in batches:
+                for ev in rx.feed_frames(chunk):
+                    if type(ev) is Packet:
+                        if decode(ev).message is not None:
+                            count += 1
+        return time.perf_counter() - t0
+
+    elapsed = best_of(7, run)
+    return nbytes / elapsed / 1e6, count
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1 << 20, help="stream size in bytes (default 1 MiB)")
     args = parser.parse_args()
+    frames, nbytes = gimbal_frames(args.size)
+    print(f"protocol: gimbal replies and pushes, {nbytes} packet bytes in {len(frames)} CAN frames (1 in 8 foreign)")
+    mbs1, n1 = bench_gimbal_typed(frames, nbytes, 1)
+    print(f"  typed decode, feed_frame per frame            : {mbs1:6.2f} MB/s  ({n1} messages)")
+    mbs, n = bench_gimbal_typed(frames, nbytes, 64)
+    verdict = "PASS" if mbs >= TARGET_GIMBAL_MBS else "FAIL"
+    print(
+        f"  typed decode, feed_frames (64 frames a call)  : {mbs:6.2f} MB/s  ({n} messages)"
+        f"  target >= {TARGET_GIMBAL_MBS:.0f} MB/s: {verdict}"
+    )
+    print("  (each figure: best of 7 runs; the machine may be shared, so the best run is the figure)")
     stream = realistic_stream(args.size)
     print(f"protocol: mixed stream of {len(stream)} bytes")
     for chunk, label in ((8, "8-byte CAN frames"), (65536, "64 KiB chunks")):

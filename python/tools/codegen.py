@@ -502,11 +502,12 @@ def render(path: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="exit 1 if a committed file is stale")
+    ap.add_argument("--root", type=Path, default=ROOT, help="the tree whose files to write or check")
     args = ap.parse_args(argv)
     stale = []
     for path in TARGETS:
         want = render(path)
-        target = ROOT / path
+        target = args.root / path
         have = target.read_text() if target.exists() else None
         if have == want:
             continue

@@ -7,9 +7,9 @@ import enum
 from dataclasses import dataclass
 
 from ..errors import DecodeError, FieldRangeError
-from .commands._base import Command, Reply
+from .commands._base import Command, Reply, ReturnCode, StatusReply
 from .packet import CMD_TYPE_NO_REPLY, CMD_TYPE_REPLY, CMD_TYPE_REPLY_FRAME, CMD_TYPE_REPLY_REQUIRED, Packet
-from .registry import CMD_SETS, REGISTRY, decode_reply_of
+from .registry import CMD_SETS, REGISTRY
 
 __all__ = ["ReplyLayout", "command_packet", "reply_packet", "Decoded", "decode", "reply_layout"]
 
@@ -107,6 +107,13 @@ class Decoded:
         return spec is not None and spec.is_push
 
 
+#: (cmd_set << 8 | cmd_id) to spec: an int key is cheaper than a tuple on the hot path.
+_BY_KEY = {cs << 8 | ci: spec for (cs, ci), spec in REGISTRY.items()}
+_SUCCESS = ReturnCode.SUCCESS
+_LATEST = ReplyLayout.LATEST
+_LEGACY = ReplyLayout.LEGACY
+
+
 def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
     """Read a packet as a command or reply.
 
@@ -119,14 +126,16 @@ def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
     layout: ReplyLayout | None = None
     is_reply = packet.cmd_type & CMD_TYPE_REPLY_FRAME
     if is_reply:
-        layout = reply_layout(data)
-        if layout is ReplyLayout.LATEST:
+        # reply_layout(), inlined
+        if len(data) >= 2 and data[0] in CMD_SETS:
+            layout = _LATEST
             cmd_set, cmd_id, payload = data[0], data[1], data[2:]
         elif request is not None:
+            layout = _LEGACY
             (cmd_set, cmd_id), payload = request, data
         else:
             return Decoded(
-                packet, None, None, None, layout, data, None, "unpaired_reply", "no command seen for this SEQ"
+                packet, None, None, None, _LEGACY, data, None, "unpaired_reply", "no command seen for this SEQ"
             )
     else:
         if len(data) < 2:
@@ -134,15 +143,26 @@ def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
                 packet, None, None, None, None, data, None, "bad_payload", "command shorter than CmdSet/CmdID"
             )
         cmd_set, cmd_id, payload = data[0], data[1], data[2:]
-    spec = REGISTRY.get((cmd_set, cmd_id))
+    spec = _BY_KEY.get(cmd_set << 8 | cmd_id)
     if spec is None:
         return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", "not in the registry")
-    try:
-        message: Command | Reply
-        if is_reply:
-            message = decode_reply_of(spec, payload)
-        else:
+    message: Command | Reply
+    if is_reply:
+        decoder = spec.decode_reply_body
+        if decoder is None:
+            detail = f"{spec.name} is never answered, yet a reply arrived"
+            return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", detail)
+        try:
+            message = decoder(payload)
+        except DecodeError as exc:
+            # decode_reply_of(), inlined: a failed reply may be cut short.
+            if payload and payload[0] != _SUCCESS:
+                message = StatusReply(return_code=ReturnCode(payload[0]))
+            else:
+                return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", str(exc))
+    else:
+        try:
             message = spec.decode_command(payload)
-    except DecodeError as exc:
-        return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", str(exc))
+        except DecodeError as exc:
+            return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, None, "bad_payload", str(exc))
     return Decoded(packet, cmd_set, cmd_id, spec.name, layout, payload, message)

@@ -51,9 +51,13 @@ CMD_TYPE_REPLY = 0x20
 _HEADER = struct.Struct("<BHBB3sH")
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Packet:
-    """One framed packet. ``data`` is everything between the CRC16 and the CRC32."""
+    """One framed packet. ``data`` is everything between the CRC16 and the CRC32.
+
+    (Not ``slots``: :func:`packet_from_wire` builds one per received packet by setting its
+    ``__dict__`` at once, half the cost of six slot writes.)
+    """
 
     data: bytes
     seq: int = 0
@@ -117,12 +121,11 @@ def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: in
     reassembler's hot path.
     """
     p: Packet = _new(Packet)
-    _set(p, "data", data)
-    _set(p, "seq", seq)
-    _set(p, "cmd_type", cmd_type)
-    _set(p, "enc", enc)
-    _set(p, "version", version)
-    _set(p, "reserved", reserved)
+    _set(
+        p,
+        "__dict__",
+        {"data": data, "seq": seq, "cmd_type": cmd_type, "enc": enc, "version": version, "reserved": reserved},
+    )
     return p
 
 

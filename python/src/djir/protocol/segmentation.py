@@ -9,6 +9,8 @@ only counted.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from ..errors import FieldRangeError
 from .packet import MAX_PACKET_LEN, Packet
 from .stream import Reassembler, StreamError
@@ -68,3 +70,23 @@ class FrameReceiver:
             self.foreign_frames += 1
             return []
         return self.reassembler.feed(data)
+
+    def feed_frames(self, frames: Iterable[tuple[int, bytes | bytearray | memoryview]]) -> list[Packet | StreamError]:
+        """Feed many received frames at once; return the packets and errors they completed.
+
+        Each frame is ``(can_id, data)`` with ``can_id`` as SocketCAN gives it: the 11-bit
+        ID, or with ``CAN_EFF_FLAG`` (0x80000000), ``CAN_RTR_FLAG`` (0x40000000) or
+        ``CAN_ERR_FLAG`` (0x20000000) set for extended, remote and error frames, which never
+        equal ``rx_id`` and are counted in ``foreign_frames`` like other IDs. The result is
+        exactly what feeding the frames one by one with :meth:`feed_frame` gives (the
+        reassembler does not depend on how its input is split), at a fraction of the cost:
+        the accepted data are joined and reassembled in one call.
+        """
+        if not isinstance(frames, (list, tuple)):
+            frames = list(frames)
+        rx = self.rx_id
+        mine = [data for can_id, data in frames if can_id == rx]
+        self.foreign_frames += len(frames) - len(mine)
+        if not mine:
+            return []
+        return self.reassembler.feed(b"".join(mine))

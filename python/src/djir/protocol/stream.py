@@ -17,16 +17,30 @@ bounded by ``max_len``: at most one candidate packet is ever buffered.
 from __future__ import annotations
 
 import struct
+import zlib
 from dataclasses import dataclass, fields
 
 from ..errors import FieldRangeError
-from .crc import crc16_header, crc32
-from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet, packet_from_wire
+from .crc import _CRC16_TABLE2, CRC16_INIT, CRC32_INIT
+from .packet import HEADER_LEN, MAX_PACKET_LEN, MIN_PACKET_LEN, SOF, Packet
 
 __all__ = ["StreamError", "StreamStats", "Reassembler"]
 
 _SOF_BYTES = bytes([SOF])
-_HEADER = struct.Struct("<BHBB3sH")
+#: After SOF: ver/len, CmdType, ENC, RES, SEQ.
+_HEADER = struct.Struct("<xHBB3sH")
+#: The 10 header bytes as five CRC16 words, then the CRC16.
+_HEADER_WORDS = struct.Struct("<5HH")
+#: zlib's CRC-32 start value that yields this protocol's CRC32 (see :func:`.crc.crc32`).
+_CRC32_PRE = CRC32_INIT ^ 0xFFFFFFFF
+_zcrc32 = zlib.crc32
+_RES0 = b"\x00\x00\x00"
+#: zlib.crc32(packet including its CRC32, _CRC32_PRE) when the CRC32 is right: feeding a
+#: CRC's own little-endian bytes into a reflected CRC register (no final xor) clears it,
+#: and zlib's final inversion turns that 0 into 0xFFFFFFFF. One pass, no unpack.
+_CRC32_RESIDUE = 0xFFFFFFFF
+_new = object.__new__
+_set = object.__setattr__
 _U32 = struct.Struct("<I")
 #: Largest piece of input appended to the buffer at once (see Reassembler.feed).
 _SLICE = 4096
@@ -109,54 +123,115 @@ class Reassembler:
         stats = self.stats
         max_len = self.max_len
         need = 0
-        while i < n:
-            if buf[i] != SOF:
-                j = buf.find(_SOF_BYTES, i)
-                if j < 0:
-                    self._skip_run += n - i
-                    i = n
+        packets = 0
+        # The hot path (a whole, valid packet at i: almost every packet of a healthy bus)
+        # is inlined: one unpack gives the five header words for the CRC16, the CRC16
+        # itself and, by shifts, every header field; the CRC32 runs over a view (no copy);
+        # each Packet is built with one dict. Anything else takes the general path below,
+        # which decides only once enough bytes are present.
+        t2 = _CRC16_TABLE2
+        words = _HEADER_WORDS.unpack_from
+        u32 = _U32.unpack_from
+        header_ok = self._header_ok
+        view = memoryview(buf)
+        try:
+            while i < n:
+                if n - i >= HEADER_LEN and not header_ok:
+                    w0, w1, w2, w3, seq, crc16 = words(buf, i)
+                    length = ((w0 >> 8) | (w1 << 8)) & 0x3FF
+                    end = i + length
+                    if (
+                        w0 & 0xFF == SOF
+                        and MIN_PACKET_LEN <= length <= max_len
+                        and end <= n
+                        and t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] == crc16
+                        and _zcrc32(view[i:end], _CRC32_PRE) == _CRC32_RESIDUE
+                    ):
+                        if self._skip_run:
+                            out.append(StreamError("skipped", self._skip_run))
+                            stats.skipped_bytes += self._skip_run
+                            self._skip_run = 0
+                        p = _new(Packet)
+                        _set(
+                            p,
+                            "__dict__",
+                            {
+                                "data": bytes(view[i + HEADER_LEN : end - 4]),
+                                "seq": seq,
+                                "cmd_type": w1 >> 8,
+                                "enc": w2 & 0xFF,
+                                "version": w1 >> 2 & 0x3F,
+                                "reserved": _RES0 if not (w2 >> 8 | w3) else bytes(view[i + 5 : i + 8]),
+                            },
+                        )
+                        out.append(p)
+                        packets += 1
+                        i = end
+                        continue
+                if buf[i] != SOF:
+                    j = buf.find(_SOF_BYTES, i)
+                    if j < 0:
+                        self._skip_run += n - i
+                        i = n
+                        break
+                    self._skip_run += j - i
+                    i = j
+                if self._skip_run:
+                    out.append(StreamError("skipped", self._skip_run))
+                    stats.skipped_bytes += self._skip_run
+                    self._skip_run = 0
+                if n - i < 3:
+                    need = 3
                     break
-                self._skip_run += j - i
-                i = j
-            if self._skip_run:
-                out.append(StreamError("skipped", self._skip_run))
-                stats.skipped_bytes += self._skip_run
-                self._skip_run = 0
-            if n - i < 3:
-                need = 3
-                break
-            length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
-            if length < MIN_PACKET_LEN or length > max_len:
-                stats.bad_length += 1
-                out.append(StreamError("bad_length"))
-                i += 1
-                continue
-            if not self._header_ok:
-                if n - i < HEADER_LEN:
-                    need = HEADER_LEN
-                    break
-                if crc16_header(buf, i) != buf[i + 10] | (buf[i + 11] << 8):
-                    stats.bad_crc16 += 1
-                    out.append(StreamError("bad_crc16"))
+                length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
+                if length < MIN_PACKET_LEN or length > max_len:
+                    stats.bad_length += 1
+                    out.append(StreamError("bad_length"))
                     i += 1
                     continue
-            if n - i < length:
-                self._header_ok = True
-                need = length
-                break
-            self._header_ok = False
-            end = i + length
-            if crc32(buf[i : end - 4]) != _U32.unpack_from(buf, end - 4)[0]:
-                stats.bad_crc32 += 1
-                out.append(StreamError("bad_crc32"))
-                i += 1
-                continue
-            _sof, verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
-            out.append(
-                packet_from_wire(bytes(buf[i + HEADER_LEN : end - 4]), seq, cmd_type, enc, verlen >> 10, reserved)
-            )
-            stats.packets += 1
-            i = end
+                if not header_ok:
+                    if n - i < HEADER_LEN:
+                        need = HEADER_LEN
+                        break
+                    w0, w1, w2, w3, seq, crc16 = words(buf, i)
+                    if t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] != crc16:
+                        stats.bad_crc16 += 1
+                        out.append(StreamError("bad_crc16"))
+                        i += 1
+                        continue
+                if n - i < length:
+                    header_ok = True
+                    need = length
+                    break
+                header_ok = False
+                end = i + length
+                if _zcrc32(view[i : end - 4], _CRC32_PRE) ^ 0xFFFFFFFF != u32(buf, end - 4)[0]:
+                    stats.bad_crc32 += 1
+                    out.append(StreamError("bad_crc32"))
+                    i += 1
+                    continue
+                verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
+                p = _new(Packet)
+                _set(
+                    p,
+                    "__dict__",
+                    {
+                        "data": bytes(view[i + HEADER_LEN : end - 4]),
+                        "seq": seq,
+                        "cmd_type": cmd_type,
+                        "enc": enc,
+                        "version": verlen >> 10,
+                        "reserved": reserved,
+                    },
+                )
+                out.append(p)
+                packets += 1
+                i = end
+        finally:
+            view.release()
+        self._header_ok = header_ok
+        if packets:
+            stats.packets += packets
         if i:
             del buf[:i]
         self._need = need

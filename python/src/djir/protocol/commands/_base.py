@@ -337,4 +337,13 @@ class StatusReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> StatusReply:
         need_len(cls.NAME, data, 1)
+        if cls is StatusReply:
+            # Frozen values: one shared instance per return code (a quarter of all replies).
+            shared = _STATUS_REPLIES.get(data[0])
+            if shared is None:
+                shared = _STATUS_REPLIES[data[0]] = cls(return_code=data[0])
+            return shared
         return cls._build(return_code=data[0])
+
+
+_STATUS_REPLIES: dict[int, StatusReply] = {}
