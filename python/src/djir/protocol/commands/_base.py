@@ -341,7 +341,7 @@ class StatusReply(Reply):
             # Frozen values: one shared instance per return code (a quarter of all replies).
             shared = _STATUS_REPLIES.get(data[0])
             if shared is None:
-                shared = _STATUS_REPLIES[data[0]] = cls(return_code=data[0])
+                shared = _STATUS_REPLIES[data[0]] = cls(return_code=ReturnCode(data[0]))
             return shared
         return cls._build(return_code=data[0])
 
