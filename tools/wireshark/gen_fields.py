@@ -1,12 +1,15 @@
 """Generate djir_fields.lua, the per-command field table of the Wireshark dissector, from the
-djir Python package: its registry (names, CmdSet/CmdID, which messages are pushes, which are
-answered) and its codec classes (field names, types, enumerations, units).
+djir Python package: the declaration of every message (``djir.protocol.spec``: CmdSet/CmdID,
+names, pushes, replies, and each message's parts in wire order with wire types, scale, units,
+enumerations and bit fields), checked against the codec classes themselves.
 
-Nothing in the table is written by hand. The wire position of every field is found by
-asking the codec itself: each field of a sample message (the shared vectors' packets) is
-changed to every value its validation accepts from a probe list, the message re-encoded, and
-the bits that move are the field's bits; every probe is then decoded back from those bits
-and compared, so a layout the dissector would read wrong stops the generator.
+Nothing in the table is written by hand. Each field's place comes from the declaration
+(offsets by walking the parts); then the codec is asked too: each field of a sample message
+(the shared vectors' packets) is changed to every value its validation accepts from a probe
+list, the message re-encoded, and the bits that move must be the declared bits, and every
+probe must decode back from them. A declaration and a codec that disagree, or a layout the
+dissector would read wrong, stop the generator. The few fields the declaration leaves to a
+hand-written codec (0E/0B's ID list, the TLV lists) are located by the probe alone.
 
     python tools/wireshark/gen_fields.py            # rewrite tools/wireshark/djir_fields.lua
     python tools/wireshark/gen_fields.py --check    # exit 1 if the committed file differs
@@ -22,9 +25,10 @@ from pathlib import Path
 from typing import Any
 
 from djir.errors import DjirError
+from djir.protocol import spec
 from djir.protocol.commands import _base
 from djir.protocol.commands import user_params as up
-from djir.protocol.registry import BY_NAME, REGISTRY, command_from_fields, reply_from_fields
+from djir.protocol.registry import REGISTRY, command_from_fields, reply_from_fields
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -177,6 +181,79 @@ def layout(sample: Any) -> list[dict[str, Any]]:
     return fields
 
 
+_UNITS = {"degrees": "deg", "degrees/s": "deg/s", "seconds": "s", "percent": "%"}
+
+
+def spec_layout(ms: spec.MessageSpec) -> list[dict[str, Any]]:
+    """The fields of one declared message with their wire positions (offsets from the parts)."""
+    out: list[dict[str, Any]] = []
+    off = 0
+    for part in ms.parts:
+        if isinstance(part, spec.Const):
+            off += len(part.value)
+        elif isinstance(part, spec.Field):
+            size = part.size
+            f: dict[str, Any] = {"name": part.name}
+            if part.enum is not None:
+                f["kind"] = "enum"
+                f["values"] = {v: n.lower() for n, v in spec.enum_spec(part.enum).values}
+            elif part.fmt == "version":
+                f["kind"] = "version"
+            elif part.scale == 10:
+                f["kind"] = "tenths"
+            else:
+                f["kind"] = "int"
+            if part.unit:
+                f["unit"] = _UNITS.get(part.unit, part.unit)
+            f.update(off=off, width=size, signed=part.wire == "i16", mask=(1 << (8 * size)) - 1, shift=0)
+            if part.default is None:
+                f["optional"] = True
+            out.append(f)
+            off += size
+        else:
+            for bit in part.bits:
+                b: dict[str, Any] = {"name": bit.name}
+                if bit.enum is not None:
+                    b["kind"] = "enum"
+                    b["values"] = {v: n.lower() for n, v in spec.enum_spec(bit.enum).values}
+                else:
+                    b["kind"] = "bool" if bit.width == 1 else "int"
+                b.update(off=off, width=1, signed=False, mask=bit.mask, shift=bit.shift)
+                out.append(b)
+            off += 1
+    return out
+
+
+_CHECKED = ("kind", "off", "width", "signed", "mask", "shift", "values", "optional")
+
+
+def reconcile(cls_name: str, declared: list[dict[str, Any]], probed: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The declared fields, each checked against what probing the codec found; fields only
+    the codec has (hand-written parts) from the probe. Order: the codec's attributes."""
+    by_name = {f["name"]: f for f in declared}
+    out = []
+    for p in probed:
+        d = by_name.pop(p["name"], None)
+        if d is None:
+            if p["kind"] not in ("u8_list", "tlv_list"):
+                raise SystemExit(f"{cls_name}.{p['name']}: in the codec but not in the declaration")
+            out.append(p)
+            continue
+        for key in _CHECKED:
+            # a whole-byte enum field: the probe sees only the bits its known values use
+            whole_enum = key == "mask" and p["kind"] == "enum" and d["mask"] == (1 << (8 * d["width"])) - 1
+            if whole_enum and p["mask"] & ~d["mask"] == 0 and p["shift"] == 0:
+                continue
+            if d.get(key) != p.get(key):
+                raise SystemExit(
+                    f"{cls_name}.{p['name']}: the declaration says {key}={d.get(key)!r}, the codec {p.get(key)!r}"
+                )
+        out.append(d)
+    if by_name:
+        raise SystemExit(f"{cls_name}: declared but not in the codec: {', '.join(by_name)}")
+    return out
+
+
 def _samples() -> dict[tuple[str, bool], list[Any]]:
     """Codec instances from the shared vectors: (name, is_reply) -> one per class."""
     out: dict[tuple[str, bool], dict[type, Any]] = {}
@@ -198,7 +275,12 @@ def _variants(samples: list[Any]) -> list[dict[str, Any]]:
         match_off = next(i for i in range(n) if len({e[i] for e in encoded}) == len(encoded))
     out = []
     for s, e in sorted(zip(samples, encoded, strict=True), key=lambda se: se[1]):
-        v: dict[str, Any] = {"class": type(s).__name__, "len": len(e), "fields": layout(s)}
+        name = type(s).__name__
+        v: dict[str, Any] = {
+            "class": name,
+            "len": len(e),
+            "fields": reconcile(name, spec_layout(spec.message_spec(name)), layout(s)),
+        }
         if any(f["kind"] in ("u8_list", "tlv_list") for f in v["fields"]):
             v["len"] = None
         if type(s).__name__ == "ModuleVersion":
@@ -212,20 +294,21 @@ def _variants(samples: list[Any]) -> list[dict[str, Any]]:
 def build() -> dict[str, Any]:
     samples = _samples()
     messages = []
-    for (cmd_set, cmd_id), spec in sorted(REGISTRY.items()):
-        cmd = samples.get((spec.name, False))
-        if cmd is None:
-            raise SystemExit(f"{spec.name}: no command vector to learn its layout from")
+    for entry in sorted(spec.COMMANDS, key=lambda e: e.key):
+        assert entry.key in REGISTRY and REGISTRY[entry.key].name == entry.name, entry
+        cmd = samples.get((entry.name, False))
+        if cmd is None or {type(c).__name__ for c in cmd} != set(entry.commands):
+            raise SystemExit(f"{entry.name}: the vectors do not hold every declared layout {entry.commands}")
         m: dict[str, Any] = {
-            "cmd_set": cmd_set,
-            "cmd_id": cmd_id,
-            "name": spec.name,
-            "summary": spec.summary,
-            "push": spec.is_push,
-            "answered": spec.decode_reply_body is not None,
+            "cmd_set": entry.cmd_set,
+            "cmd_id": entry.cmd_id,
+            "name": entry.name,
+            "summary": entry.summary,
+            "push": entry.push,
+            "answered": bool(entry.replies),
             "command": _variants(cmd),
         }
-        rep = samples.get((spec.name, True))
+        rep = samples.get((entry.name, True))
         if rep is not None:
             m["reply"] = _variants(rep)
         messages.append(m)
@@ -236,9 +319,13 @@ def build() -> dict[str, Any]:
         params.append({"id": cls.ID, "name": cls.NAME, "len": 1, "fields": _param_layout(inst)})
     return {
         "messages": messages,
-        "status_reply": {"class": "StatusReply", "len": 1, "fields": layout(status)},
+        "status_reply": {
+            "class": "StatusReply",
+            "len": 1,
+            "fields": reconcile("StatusReply", spec_layout(spec.message_spec("StatusReply")), layout(status)),
+        },
         "params": params,
-        "cmd_sets": sorted({s.cmd_set for s in BY_NAME.values()}),
+        "cmd_sets": sorted({e.cmd_set for e in spec.COMMANDS}),
     }
 
 
