@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 FWVENV := .venv-firmware
 FWSTAMP := $(FWVENV)/.installed
 
-.PHONY: all sysdeps setup firmware-tools demo test test-python lint test-c vectors bench clean
+.PHONY: all sysdeps setup firmware-tools firmware-packages demo test test-python lint test-c vectors bench clean
 
 all: test
 
@@ -29,6 +29,14 @@ $(FWSTAMP): tools/firmware/requirements.txt
 	touch $(FWSTAMP)
 
 firmware-tools: $(FWSTAMP)
+
+## The firmware packages (docs/firmware.md) in build/firmware: the PlatformIO library
+## tarball, the ESP-IDF component archive and the Arduino library zip, all from c/.
+firmware-packages: firmware-tools setup
+	mkdir -p build/firmware
+	$(FWVENV)/bin/python tools/firmware/pio_pack.py c -o build/firmware
+	cd c && ../$(FWVENV)/bin/compote component pack --name djir --dest-dir ../build/firmware
+	$(PY) tools/firmware/make_arduino_library.py build/firmware
 
 ## System packages (compilers, cmake, tshark, ...): installed with apt-get as root or through
 ## sudo; otherwise one line names what is missing and how to install it (README, Prerequisites).

@@ -23,6 +23,18 @@ REPO = Path(__file__).resolve().parents[3]
 C = REPO / "c"
 FWVENV = REPO / ".venv-firmware" / "bin"
 STUBS = C / "examples" / "firmware-stubs"
+#: Every firmware file docs/firmware.md shows; each is built or validated below.
+FIRMWARE_FILES = [
+    "c/idf_component.yml",
+    "c/library.json",
+    "c/examples/esp-idf/twai_gimbal/main/twai_gimbal.c",
+    "c/examples/esp-idf/twai_gimbal/main/idf_component.yml",
+    "c/examples/arduino/TwaiGimbal/TwaiGimbal.ino",
+    "c/examples/arduino/Mcp2515Gimbal/Mcp2515Gimbal.ino",
+    "c/examples/arduino/FramePrint/FramePrint.ino",
+    "c/examples/stm32/bxcan_gimbal.c",
+    "c/examples/stm32/fdcan_gimbal.c",
+]
 CFLAGS = ["-Wall", "-Wextra", "-Werror", "-pedantic", "-Wconversion", "-Wsign-conversion", "-Wshadow"]
 
 
@@ -37,6 +49,10 @@ def _version_of_cmake() -> str:
     m = re.search(r"project\(djir VERSION (\S+)", (C / "CMakeLists.txt").read_text())
     assert m
     return m.group(1)
+
+
+def test_firmware_files_exist() -> None:
+    assert all((REPO / f).is_file() for f in FIRMWARE_FILES)
 
 
 def test_every_manifest_carries_the_same_version() -> None:
