@@ -53,8 +53,8 @@ demo: setup
 test: sysdeps setup firmware-tools lint test-python test-c
 
 lint: setup
-	cd python && ../$(VENV)/bin/ruff check src tests tools ../examples ../bench ../docs/snippets
-	cd python && ../$(VENV)/bin/ruff format --check src tests tools ../examples ../bench ../docs/snippets
+	cd python && ../$(VENV)/bin/ruff check src tests tools ../tools ../examples ../bench ../docs/snippets
+	cd python && ../$(VENV)/bin/ruff format --check src tests tools ../tools ../examples ../bench ../docs/snippets
 	cd python && ../$(VENV)/bin/mypy
 
 # pytest exits 5 when it collects nothing; that fails this target like any other error.

@@ -20,18 +20,24 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 C = REPO / "c"
 
-PROPERTIES = """name=djir
-version={version}
-author=djir developers
-maintainer=djir developers
-sentence=DJI R SDK protocol for DJI RS-series gimbals over CAN (not affiliated with DJI).
-paragraph=Packets, both CRCs, reassembly, every command, reply and push, and a client with a pending-reply table, in C99 without heap or I/O of its own. Hand it frames from your CAN driver: ESP32 TWAI, MCP2515 over SPI, ... Examples: ESP32 TWAI, MCP2515 (needs the autowp-mcp2515 library).
-category=Communication
-url={url}
-architectures=*
-includes=djir.h
-license=MIT
-"""
+PARAGRAPH = (
+    "Packets, both CRCs, reassembly, every command, reply and push, and a client with a pending-reply table, "
+    "in C99 without heap or I/O of its own. Hand it frames from your CAN driver: ESP32 TWAI, MCP2515 over SPI, "
+    "... Examples: ESP32 TWAI, MCP2515 (needs the autowp-mcp2515 library)."
+)
+PROPERTIES = (
+    "name=djir\n"
+    "version={version}\n"
+    "author=djir developers\n"
+    "maintainer=djir developers\n"
+    "sentence=DJI R SDK protocol for DJI RS-series gimbals over CAN (not affiliated with DJI).\n"
+    f"paragraph={PARAGRAPH}\n"
+    "category=Communication\n"
+    "url={url}\n"
+    "architectures=*\n"
+    "includes=djir.h\n"
+    "license=MIT\n"
+)
 
 
 def build(out: Path) -> Path:
