@@ -64,14 +64,42 @@ def test_sniff_pretty_and_count(tmp_path: Path) -> None:
     assert "position_control" in out[0] and "host→gimbal" in out[0] and "yaw=-45.0" in out[0]
 
 
+def _sniff_when_listening(tmp_path: Path, *args: str, payload: bytes) -> Result:
+    """Like _sniff, but writes the traffic only once djir says it is listening (no fixed
+    sleep, so a loaded machine cannot make it miss the frames)."""
+    import select
+
+    master, slave = pty.openpty()
+    tty.setraw(slave)
+    try:
+        p = subprocess.Popen(
+            [str(DJIR), "-i", "slcan", "-c", os.ttyname(slave), "sniff", *args],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            env=clean_env(tmp_path),
+        )
+        assert p.stderr is not None
+        err = b""
+        deadline = time.monotonic() + 30
+        while b"listening" not in err and time.monotonic() < deadline and p.poll() is None:
+            if select.select([p.stderr], [], [], 0.5)[0]:
+                err += os.read(p.stderr.fileno(), 4096)
+        os.write(master, payload)
+        out, rest = p.communicate(timeout=30)
+        return Result(p.returncode, out.decode(), (err + rest).decode())
+    finally:
+        os.close(master)
+        os.close(slave)
+
+
 def test_sniff_candump_writes_a_log_that_can_utils_and_djir_decode_read(tmp_path: Path, djir: Any) -> None:
     import re
     import shutil
 
     pkt = command_packet(PositionControl(yaw=12.5, time_for_action=1.0), seq=77).encode()
     frames = segment(pkt)
-    payload = b"".join(_slcan(0x223, f) for f in frames) + _slcan(0x426, b"\x01")
-    r = _sniff(tmp_path, "--candump", "--duration", "2", payload=payload)
+    payload = _slcan(0x426, b"\x01") + b"".join(_slcan(0x223, f) for f in frames)
+    r = _sniff_when_listening(tmp_path, "--candump", "--count", "1", "--duration", "20", payload=payload)
     assert r.code == 0, r.err
     lines = r.out.splitlines()
     assert len(lines) == len(frames), r.out  # 0x426 is filtered out without --all
@@ -92,5 +120,7 @@ def test_sniff_candump_writes_a_log_that_can_utils_and_djir_decode_read(tmp_path
     assert len(conv.stdout.splitlines()) == len(frames)
     assert "223   [8]  AA" in conv.stdout.splitlines()[0]
     # --all keeps the other IDs in the log
-    r = _sniff(tmp_path, "--candump", "--all", "--duration", "2", payload=payload)
-    assert r.out.splitlines()[-1].endswith(" 426#01")
+    r = _sniff_when_listening(tmp_path, "--candump", "--all", "--count", "1", "--duration", "20", payload=payload)
+    assert r.code == 0, r.err
+    assert r.out.splitlines()[0].endswith(" 426#01"), r.out
+    assert len(r.out.splitlines()) == len(frames) + 1
