@@ -26,12 +26,25 @@ def tmp_path() -> Iterator[Path]:
         yield Path(d)
 
 
+def _readable_copy(tmp_path: Path, *names: str) -> Path:
+    """Copies of the repository files an unprivileged user must read (the checkout may sit
+    under a private home such as /root)."""
+    for name in names:
+        dest = tmp_path / name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        os.chmod(dest.parent, 0o755)
+        shutil.copy(REPO / name, dest)
+        dest.chmod(0o755)
+    return tmp_path
+
+
 def _run(tmp_path: Path, packages: str, *args: str, as_nobody: bool = False) -> subprocess.CompletedProcess[str]:
     listing = tmp_path / "packages.txt"
     listing.write_text(packages)
     listing.chmod(0o644)
     env = dict(os.environ, DJIR_PACKAGES=str(listing), PATH="/usr/bin:/bin")
-    cmd = ["sh", str(SCRIPT), *args]
+    script = _readable_copy(tmp_path, "tools/install-system-deps.sh") / "tools" / "install-system-deps.sh"
+    cmd = ["sh", str(script), *args]
     if as_nobody:
         if os.geteuid() != 0 or shutil.which("setpriv") is None:
             pytest.skip("needs root and setpriv to run the script as an unprivileged user")
@@ -77,9 +90,10 @@ def test_make_test_stops_in_its_first_second_when_packages_are_missing(tmp_path:
     listing.write_text("foo-tools djir-no-such-command\n")
     listing.chmod(0o644)
     env = dict(os.environ, DJIR_PACKAGES=str(listing), PATH="/usr/bin:/bin")
+    tree = _readable_copy(tmp_path, "Makefile", "tools/install-system-deps.sh")
     t0 = time.monotonic()
     r = subprocess.run(
-        ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "make", "-s", "-C", str(REPO), "test"],
+        ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "make", "-s", "-C", str(tree), "test"],
         capture_output=True,
         text=True,
         env=env,
