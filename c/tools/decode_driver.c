@@ -66,6 +66,19 @@ static void key(dd_driver_t *d, const char *k)
 
 static void emit(dd_driver_t *d)
 {
+    /* A candump line's objects start with its timestamp: {"ts":"1700000000.000100",... */
+    if (!d->overflow && d->ts != NULL && d->pos > 1 && d->line[0] == '{') {
+        size_t extra = sizeof("{\"ts\":\"") - 1 + d->ts_len + 2 - 1;
+        if (d->pos + extra > DD_LINE_CAP) {
+            d->overflow = 1;
+        } else {
+            memmove(d->line + 1 + extra, d->line + 1, d->pos - 1);
+            memcpy(d->line, "{\"ts\":\"", 7);
+            memcpy(d->line + 7, d->ts, d->ts_len);
+            memcpy(d->line + 7 + d->ts_len, "\",", 2);
+            d->pos += extra;
+        }
+    }
     if (d->overflow) {
         static const char msg[] = "{\"error\":\"driver_line_overflow\"}";
         d->out(d->ctx, msg, sizeof(msg) - 1);
@@ -521,6 +534,8 @@ int dd_init(dd_driver_t *d, uint16_t max_len, dd_out_fn out, void *ctx)
     d->ctx = ctx;
     d->pos = 0;
     d->overflow = 0;
+    d->ts = NULL;
+    d->ts_len = 0;
     return DJIR_OK;
 }
 
@@ -617,7 +632,64 @@ static int is_timestamp(const char *s, size_t n)
     return i == n - 1;
 }
 
+/* A candump log line, "(digits[.digits]) iface frame" between optional whitespace, exactly
+ * as feed_line (and the Python driver) recognise one: sets *ts to its timestamp. */
+static int candump_ts(const char *s, size_t n, const char **ts, size_t *ts_len)
+{
+    size_t a = 0;
+    size_t b = n;
+    size_t i;
+    size_t k;
+    int part;
+    while (a < b && is_space(s[a])) {
+        a++;
+    }
+    while (b > a && is_space(s[b - 1])) {
+        b--;
+    }
+    if (a == b || s[a] != '(') {
+        return 0;
+    }
+    for (i = a + 1, k = i; i < b && is_digit(s[i]); i++) {
+    }
+    if (i == k) {
+        return 0;
+    }
+    if (i < b && s[i] == '.') {
+        for (i++, k = i; i < b && is_digit(s[i]); i++) {
+        }
+        if (i == k) {
+            return 0;
+        }
+    }
+    if (i == b || s[i] != ')') {
+        return 0;
+    }
+    *ts = s + a + 1;
+    *ts_len = i - a - 1;
+    i++;
+    for (part = 0; part < 4; part++) { /* spaces, interface, spaces, frame */
+        for (k = i; i < b && is_space(s[i]) == (part % 2 == 0); i++) {
+        }
+        if (i == k) {
+            return 0;
+        }
+    }
+    return i == b;
+}
+
+static void feed_line(dd_driver_t *d, const char *text, size_t len);
+
 void dd_feed_line(dd_driver_t *d, const char *text, size_t len)
+{
+    if (!candump_ts(text, len, &d->ts, &d->ts_len)) {
+        d->ts = NULL;
+    }
+    feed_line(d, text, len);
+    d->ts = NULL;
+}
+
+static void feed_line(dd_driver_t *d, const char *text, size_t len)
 {
     const char *s;
     size_t n;

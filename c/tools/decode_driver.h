@@ -35,6 +35,10 @@ typedef struct dd_driver {
     char line[DD_LINE_CAP];
     size_t pos;
     int overflow;
+    /* The timestamp of the candump line being fed (into the caller's text), or NULL: every
+     * object that line produces starts {"ts":"<it>",... */
+    const char *ts;
+    size_t ts_len;
 } dd_driver_t;
 
 /** Initialise (max_len 17..1023). The driver struct is large: allocate it statically. */

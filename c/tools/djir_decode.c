@@ -3,7 +3,11 @@
  * `djir decode` (vectors/README.md), including the "ts" of candump log lines:
  *
  *     djir-decode [--stats] [--max-len N] [FILE|-]
+ *
+ * Exit status: 0, or 2 for bad arguments and input that cannot be opened or read (a
+ * directory, an I/O error), as `djir decode`.
  */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,88 +16,11 @@
 
 static dd_driver_t driver;
 
-/* The timestamp of the line being decoded when it is a candump log line (not owned). */
-static const char *line_ts;
-static size_t line_ts_len;
-
-/* Every object a candump line produces starts {"ts":"<its timestamp, as written>",... */
 static void write_line(void *ctx, const char *line, size_t len)
 {
     FILE *f = (FILE *)ctx;
-    if (line_ts != NULL && len > 1 && line[0] == '{') {
-        fputs("{\"ts\":\"", f);
-        fwrite(line_ts, 1, line_ts_len, f);
-        fputs("\",", f);
-        line++;
-        len--;
-    }
     fwrite(line, 1, len, f);
     fputc('\n', f);
-}
-
-static int is_ws(char c)
-{
-    return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r';
-}
-
-static int is_digit(char c)
-{
-    return c >= '0' && c <= '9';
-}
-
-/* A candump log line, "(digits[.digits]) iface frame" between optional whitespace, exactly
- * as the decode driver recognises one: sets *ts to its timestamp and returns 1. */
-static int candump_ts(const char *s, size_t n, const char **ts, size_t *ts_len)
-{
-    size_t a = 0;
-    size_t b = n;
-    size_t i;
-    size_t k;
-    int part;
-    while (a < b && is_ws(s[a])) {
-        a++;
-    }
-    while (b > a && is_ws(s[b - 1])) {
-        b--;
-    }
-    if (a == b || s[a] != '(') {
-        return 0;
-    }
-    for (i = a + 1, k = i; i < b && is_digit(s[i]); i++) {
-    }
-    if (i == k) {
-        return 0;
-    }
-    if (i < b && s[i] == '.') {
-        for (i++, k = i; i < b && is_digit(s[i]); i++) {
-        }
-        if (i == k) {
-            return 0;
-        }
-    }
-    if (i == b || s[i] != ')') {
-        return 0;
-    }
-    *ts = s + a + 1;
-    *ts_len = i - a - 1;
-    i++;
-    for (part = 0; part < 4; part++) { /* spaces, interface, spaces, frame */
-        for (k = i; i < b && is_ws(s[i]) == (part % 2 == 0); i++) {
-        }
-        if (i == k) {
-            return 0;
-        }
-    }
-    return i == b;
-}
-
-static void feed(const char *text, size_t len)
-{
-    if (!candump_ts(text, len, &line_ts, &line_ts_len)) {
-        line_ts = NULL;
-    }
-    dd_feed_line(&driver, text, len);
-    line_ts = NULL;
 }
 
 int main(int argc, char **argv)
@@ -137,9 +64,18 @@ int main(int argc, char **argv)
     dd_init(&driver, (uint16_t)max_len, write_line, stdout);
     for (;;) {
         int c = getc(in);
+        if (c == EOF && ferror(in)) {
+            /* e.g. a directory (fopen succeeds, reading fails): exit 2 as `djir decode` does */
+            fprintf(stderr, "djir-decode: cannot read %s: %s\n", path, strerror(errno));
+            free(buf);
+            if (in != stdin) {
+                fclose(in);
+            }
+            return 2;
+        }
         if (c == EOF || c == '\n') { /* lines end at LF only; a lone CR is whitespace */
             if (c != EOF || len > 0) {
-                feed(buf, len);
+                dd_feed_line(&driver, buf, len);
             }
             len = 0;
             if (c == EOF) {
