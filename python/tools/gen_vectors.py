@@ -8,8 +8,9 @@ The format of every file is specified in ``vectors/README.md``. Output is determ
 with a fresh run: ``python/tests/protocol/test_vectors.py`` fails if they differ.
 
 Each vector's ``source`` says where its truth comes from: ``document`` (the v2.2 text,
-section in the name), ``notes`` (PROTOCOL-NOTES.md), ``derived`` (computed from the rules
-of those two; check by hand with the README's field tables).
+section in the name), ``notes`` (later revisions and real firmware, see docs/protocol.md),
+``derived`` (computed from the rules of those two; check by hand with the README's field
+tables).
 """
 
 from __future__ import annotations

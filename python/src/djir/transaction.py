@@ -4,7 +4,10 @@ This layer sits between the transport (packets in, packets out) and the client (
 in real units). It runs on one asyncio event loop and never blocks:
 
 * every request gets a SEQ from 0x0003..0xFFFD (the range DJI's demo keeps to), wrapping
-  around and skipping any SEQ still pending or recently timed out;
+  around and skipping any SEQ still pending or recently timed out; each session starts at
+  a random SEQ in that range, so a late reply to a session that just timed out and closed
+  is not taken for the answer to the next session's request with the same SEQ (the chance
+  that the next session reaches that SEQ within its first ``n`` requests is ``n``/65531);
 * a reply is matched on SEQ and, when it carries CmdSet/CmdID (the latest layout), also on
   them; a legacy-layout reply (body only) is matched on SEQ alone and decoded with the
   pending command's CmdSet/CmdID;
@@ -17,6 +20,7 @@ in real units). It runs on one asyncio event loop and never blocks:
 from __future__ import annotations
 
 import asyncio
+import random
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -33,6 +37,8 @@ SEQ_FIRST = 0x0003
 SEQ_LAST = 0xFFFD
 #: How many finished or expired SEQs are remembered to classify stray replies.
 _RECENT = 512
+#: Session start SEQs: from the OS's entropy, so two processes started together differ too.
+_SEQ_RNG = random.SystemRandom()
 
 
 @dataclass(frozen=True)
@@ -91,7 +97,8 @@ class TransactionStats:
 
 
 class SeqAllocator:
-    """SEQ numbers in ``first..last``, wrapping around, skipping those in use."""
+    """SEQ numbers in ``first..last``, wrapping around, skipping those in use, starting at
+    ``start`` (default: the first)."""
 
     __slots__ = ("_next", "first", "last")
 
@@ -103,6 +110,11 @@ class SeqAllocator:
         self._next = first if start is None else start
         if not first <= self._next <= last:
             raise ValueError("start outside first..last")
+
+    @classmethod
+    def random_start(cls, first: int = SEQ_FIRST, last: int = SEQ_LAST) -> SeqAllocator:
+        """An allocator starting at a random SEQ in ``first..last`` (one per session)."""
+        return cls(first, last, _SEQ_RNG.randint(first, last))
 
     def allocate(self, in_use: Callable[[int], bool] = lambda seq: False) -> int:
         span = self.last - self.first + 1
@@ -127,11 +139,12 @@ class _Pending:
 
 class Transactions:
     """The pending table of one session. ``send`` puts framed packet bytes on the bus (it
-    may raise :class:`~djir.errors.TransportError`)."""
+    may raise :class:`~djir.errors.TransportError`). ``seq`` defaults to an allocator
+    starting at a random SEQ (:meth:`SeqAllocator.random_start`)."""
 
     def __init__(self, send: Callable[[bytes], None], *, seq: SeqAllocator | None = None) -> None:
         self._send = send
-        self._seq = seq or SeqAllocator()
+        self._seq = seq or SeqAllocator.random_start()
         self._pending: dict[int, _Pending] = {}
         self._expired: OrderedDict[int, None] = OrderedDict()
         self._answered: OrderedDict[int, None] = OrderedDict()
@@ -156,6 +169,16 @@ class Transactions:
             seq = self._seq.allocate(self._in_use)
         self._send(command_packet(cmd, seq, CMD_TYPE_NO_REPLY).encode())
         self.stats.sent_no_reply += 1
+        return seq
+
+    def send_unawaited(self, cmd: Command) -> int:
+        """Send ``cmd`` asking for a reply that nobody will wait for (the exit path, where
+        no event loop runs any more): its SEQ is remembered as expired, so the reply is
+        counted as late, never matched. Works from any thread; return the SEQ."""
+        seq = self._seq.allocate(self._in_use)
+        _remember(self._expired, seq)
+        self._send(command_packet(cmd, seq).encode())
+        self.stats.requests += 1
         return seq
 
     def start(self, cmd: Command, timeout: float) -> asyncio.Future[Reply]:

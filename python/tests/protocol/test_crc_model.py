@@ -63,6 +63,6 @@ def test_implementation_matches_the_model(seed: int) -> None:
 
 
 def test_reflected_init_is_not_the_documents_raw_init() -> None:
-    # The bug PROTOCOL-NOTES warns about: a reflected implementation started from 0xC55C.
+    # The bug docs/protocol.md (Packets, CRCs) warns about: a reflected implementation started from 0xC55C.
     assert crc16(SAMPLE[:10], 0xC55C) != 0x42A2
     assert crc16(SAMPLE[:10]) == 0x42A2

@@ -1,4 +1,4 @@
-"""Payloads worked out by hand from the document's tables and PROTOCOL-NOTES.
+"""Payloads worked out by hand from the document's tables and the facts in docs/protocol.md.
 
 These do not come from the codecs (unlike the generated vectors), so they check the field
 order, widths, signedness, byte order and bit positions independently. Each comment shows

@@ -22,6 +22,7 @@ from typing import Any
 import can
 import click
 
+from ..angle_order import LegacyAngleOrder
 from ..emulator import Emulator, EmulatorConfig, Faults, SlcanPtyBus
 from ..errors import FieldRangeError
 from ..protocol.message import ReplyLayout
@@ -106,6 +107,18 @@ class _Log:
 )
 @click.option("--handle", "handle", metavar="YAW,ROLL,PITCH", help="Handle orientation in degrees (joint != attitude).")
 @click.option("--no-camera", is_flag=True, help="No camera connected: camera commands fail with 0x02.")
+@click.option(
+    "--silent-autotune-track",
+    is_flag=True,
+    help="Never answer 0E/0F auto-tune and 0E/11 ActiveTrack (the document shows no reply for them).",
+)
+@click.option(
+    "--legacy-angle-order",
+    type=click.Choice([o.value for o in LegacyAngleOrder]),
+    default=LegacyAngleOrder.YAW_ROLL_PITCH.value,
+    show_default=True,
+    help="Angle order of legacy-layout 0E/02 replies (yaw_pitch_roll: the quirk ArduPilot reads).",
+)
 @click.option("--duration", type=click.FloatRange(0.0, min_open=True), help="Stop after this many seconds.")
 @click.option("-q", "--quiet", is_flag=True, help="Print only the pseudo-terminal path (with --pty), no log.")
 @click.option("-v", "--verbose", is_flag=True, help="Also log every parameter push.")
@@ -131,6 +144,8 @@ def sim_cmd(
     focus_wheel_rate: float,
     handle: str | None,
     no_camera: bool,
+    silent_autotune_track: bool,
+    legacy_angle_order: str,
     duration: float | None,
     quiet: bool,
     verbose: bool,
@@ -168,6 +183,8 @@ def sim_cmd(
             heartbeat_hz=heartbeat_rate,
             focus_wheel_hz=focus_wheel_rate,
             camera_connected=not no_camera,
+            silent_autotune_track=silent_autotune_track,
+            legacy_angle_order=legacy_angle_order,
             seed=seed,
             faults=Faults(
                 drop=drop,

@@ -5,7 +5,15 @@ packets on a python-can bus) and :mod:`djir.transaction` (SEQ, pending table, ti
 """
 
 from ..transaction import RetryPolicy, TransactionStats
-from .gimbal import DEFAULT_READ_RETRY, DEFAULT_TIMEOUT, USER_PARAM_IDS, Gimbal
+from .gimbal import (
+    DEFAULT_READ_RETRY,
+    DEFAULT_REPLY_TIMEOUT,
+    DEFAULT_START_TIMEOUT,
+    USER_PARAM_IDS,
+    Gimbal,
+    LegacyAngleOrder,
+    Sent,
+)
 from .results import (
     AngleLimits,
     Angles,
@@ -19,7 +27,7 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamStats
+from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamHost, StreamStats
 from .subscriptions import PushSubscription
 from .sync import SyncFocusStream, SyncGimbal, SyncSpeedStream, SyncSubscription
 
@@ -28,7 +36,11 @@ __all__ = [
     "SyncGimbal",
     "RetryPolicy",
     "TransactionStats",
-    "DEFAULT_TIMEOUT",
+    "DEFAULT_REPLY_TIMEOUT",
+    "DEFAULT_START_TIMEOUT",
+    "LegacyAngleOrder",
+    "Sent",
+    "StreamHost",
     "DEFAULT_READ_RETRY",
     "USER_PARAM_IDS",
     "Angles",

@@ -15,12 +15,14 @@ import collections
 import logging
 import threading
 import time
+import weakref
 from collections.abc import Awaitable, Callable, Generator
 from types import TracebackType
 from typing import Any, TypeVar, overload
 
 import can
 
+from ..angle_order import LegacyAngleOrder
 from ..errors import (
     AutoTuneFailedError,
     ClientClosedError,
@@ -93,7 +95,8 @@ from ..protocol.commands._base import Command, Push, Reply
 from ..protocol.message import ReplyLayout, decode
 from ..protocol.packet import Packet
 from ..transaction import RetryPolicy, Transactions, TransactionStats, fresh
-from ..transport import CanTransport, open_bus
+from ..transport import CanTransport, open_bus, shutdown_bus
+from ._exit import ExitGuard
 from .results import (
     AngleLimits,
     Angles,
@@ -107,19 +110,31 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FocusStream, SpeedStream
-from .subscriptions import Dispatcher, PushCallback, PushSubscription
+from .streams import FocusStream, SpeedStream, _Stream
+from .subscriptions import DEFAULT_CALLBACK_BACKLOG, Dispatcher, PushCallback, PushSubscription
 
-__all__ = ["Gimbal", "USER_PARAM_IDS", "DEFAULT_TIMEOUT", "DEFAULT_READ_RETRY"]
+__all__ = [
+    "Gimbal",
+    "USER_PARAM_IDS",
+    "DEFAULT_REPLY_TIMEOUT",
+    "DEFAULT_READ_RETRY",
+    "DEFAULT_START_TIMEOUT",
+    "LegacyAngleOrder",
+    "Sent",
+]
 
 log = logging.getLogger("djir.client")
 
 R = TypeVar("R", bound=Reply)
 P = TypeVar("P", bound=Push)
 
-#: Seconds to wait for one reply. Real gimbals answer in about 5 ms; 300 ms leaves room for
-#: a loaded bus and a slow USB adapter without making a missing gimbal feel like a hang.
-DEFAULT_TIMEOUT = 0.3
+#: Seconds the client waits for one reply. Real gimbals answer in about 5 ms; 300 ms leaves
+#: room for a loaded bus and a slow USB adapter without making a missing gimbal feel like a
+#: hang. (The ``djir`` command line has its own, longer default: ``cli._settings``.)
+DEFAULT_REPLY_TIMEOUT = 0.3
+#: Seconds :meth:`Gimbal.auto_tune` waits for the first 0E/10 progress push when the
+#: gimbal did not answer the 0E/0F start (the document gives it no reply frame).
+DEFAULT_START_TIMEOUT = 2.0
 #: Reads are idempotent: by default they are sent up to 3 times before a timeout is raised.
 DEFAULT_READ_RETRY = RetryPolicy(attempts=3)
 
@@ -129,6 +144,66 @@ USER_PARAM_IDS: dict[str, int] = {
     "follow_function": FOLLOW_FUNCTION,
     "motor_function": MOTOR_FUNCTION,
 }
+
+
+class Sent:
+    """What the methods that send a command the gimbal never answers return (joystick,
+    dial, focus position, version announcement, :meth:`Gimbal.send`).
+
+    The command is already on the bus when the method returns, so calling it without
+    ``await`` is fine (the command line and tight input loops do). Awaiting it -- as with
+    every other :class:`Gimbal` method -- returns None at once: the async surface is
+    uniform, and ``await g.joystick(...)`` never raises ``TypeError``.
+    """
+
+    __slots__ = ()
+
+    def __await__(self) -> Generator[Any, None, None]:
+        return
+        yield  # pragma: no cover - makes this a generator that returns at once
+
+    def __repr__(self) -> str:
+        return "<Sent>"
+
+
+_SENT = Sent()
+
+
+class _StreamLink:
+    """The :class:`~djir.client.streams.StreamHost` a :class:`Gimbal` gives its streams:
+    everything a stream may ask of the session, and nothing else."""
+
+    __slots__ = ("_g",)
+
+    def __init__(self, gimbal: Gimbal) -> None:
+        self._g = gimbal
+
+    def check_usable(self) -> None:
+        self._g._check_usable()
+
+    def attach(self, stream: _Stream) -> None:
+        streams = self._g._streams
+        if any(type(st) is type(stream) and st.running for st in streams):
+            raise RuntimeError(f"a {type(stream).__name__} is already running on this client; stop it first")
+        streams.add(stream)
+
+    def detach(self, stream: _Stream) -> None:
+        self._g._streams.discard(stream)
+
+    def start_request(self, cmd: Command) -> asyncio.Future[Reply]:
+        return self._g._transactions.start(cmd, self._g.timeout)
+
+    def release_request(self, cmd: Command) -> Awaitable[Reply]:
+        g = self._g
+        return g._transactions.request(cmd, g.timeout, g.release_retry)
+
+    def send_no_reply(self, cmd: Command) -> None:
+        self._g._transactions.send_no_reply(cmd)
+
+    def keep(self, task: asyncio.Future[None]) -> None:
+        background = self._g._background
+        background.add(task)
+        task.add_done_callback(background.discard)
 
 
 class Gimbal:
@@ -144,13 +219,19 @@ class Gimbal:
     timeout; ``write_retry``: how writes retry (default never: a write whose reply was lost
     may still have been executed). ``release_retry``: how the speed-stream's final zero and
     release are retried (default 3 attempts: releasing matters).
+    ``legacy_angle_order``: how to read the three angles of a *legacy-layout* 0E/02 reply,
+    ``"yaw_roll_pitch"`` (the document, default) or ``"yaw_pitch_roll"`` (ArduPilot's reading
+    of old firmware): set it if roll and pitch look swapped (docs/troubleshooting.md).
+
+    Streams still running when the interpreter exits are stopped and released by an exit
+    guard (see :mod:`djir.client._exit` for how, and for its limits: kill -9).
     """
 
     def __init__(
         self,
         bus: can.BusABC,
         *,
-        timeout: float = DEFAULT_TIMEOUT,
+        timeout: float = DEFAULT_REPLY_TIMEOUT,
         read_retry: RetryPolicy = DEFAULT_READ_RETRY,
         write_retry: RetryPolicy | None = None,
         release_retry: RetryPolicy | None = None,
@@ -158,17 +239,28 @@ class Gimbal:
         channel: object = None,
         owns_bus: bool = False,
         set_filters: bool = True,
+        legacy_angle_order: LegacyAngleOrder | str = LegacyAngleOrder.YAW_ROLL_PITCH,
     ) -> None:
         self.timeout = _check_timeout(timeout)
         self.read_retry = read_retry
         self.write_retry = write_retry or RetryPolicy.none()
         self.release_retry = release_retry or RetryPolicy(attempts=3)
+        self.legacy_angle_order = LegacyAngleOrder.coerce("legacy_angle_order", legacy_angle_order)
         self._transport = CanTransport(
             bus, interface=interface, channel=channel, owns_bus=owns_bus, set_filters=set_filters
         )
         self._transactions = Transactions(self._transport.send_packet)
         self._dispatcher = Dispatcher()
-        self._streams: set[SpeedStream | FocusStream] = set()
+        self._streams: set[_Stream] = set()
+        self._stream_link = _StreamLink(self)
+        #: Releases running streams at interpreter exit if the session is never closed.
+        self._exit_guard = ExitGuard(self._transport, self._transactions, self._streams)
+        self._finalizer: weakref.finalize[Any, Any] = self._exit_guard.watch(self)
+        #: Whether the gimbal answers 0E/0F and 0E/11 (None until learnt; the document
+        #: shows no reply frame for them).
+        self._answers: dict[tuple[int, int], bool] = {}
+        #: Commands without a documented reply that got none within the timeout (accepted).
+        self.unanswered = 0
         #: Tasks that must finish even if their caller is cancelled (speed releases).
         self._background: set[asyncio.Future[None]] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -185,6 +277,8 @@ class Gimbal:
         self.other_packets = 0
         #: Packets whose handling raised (a bug: logged on logger ``djir.client``).
         self.receive_errors = 0
+        #: Streams that could not be released while closing a healthy session (logged).
+        self.close_errors = 0
 
     # -- construction and life cycle -----------------------------------------------------------
 
@@ -195,12 +289,13 @@ class Gimbal:
         channel: object,
         bitrate: int | None = 1_000_000,
         *,
-        timeout: float = DEFAULT_TIMEOUT,
+        timeout: float = DEFAULT_REPLY_TIMEOUT,
         read_retry: RetryPolicy = DEFAULT_READ_RETRY,
         write_retry: RetryPolicy | None = None,
         release_retry: RetryPolicy | None = None,
         set_filters: bool = True,
         check: bool = True,
+        legacy_angle_order: LegacyAngleOrder | str = LegacyAngleOrder.YAW_ROLL_PITCH,
         **bus_kwargs: Any,
     ) -> _Connecting:
         """Open ``interface``/``channel`` with python-can and start a session.
@@ -224,9 +319,10 @@ class Gimbal:
                     channel=channel,
                     owns_bus=True,
                     set_filters=set_filters,
+                    legacy_angle_order=legacy_angle_order,
                 )
             except BaseException:
-                bus.shutdown()
+                shutdown_bus(bus)  # never raises: the constructor's error is the one to see
                 raise
             await g.start(check=check)
             return g
@@ -243,6 +339,7 @@ class Gimbal:
         self._started = True
         loop = asyncio.get_running_loop()
         self._loop = loop
+        self._exit_guard.loop = loop
 
         # Packets wait in an inbox; the loop is woken only when it is not already due to
         # drain it, so a burst of packets costs one wake-up, not one each.
@@ -294,21 +391,36 @@ class Gimbal:
 
     async def close(self) -> None:
         """Stop streams (releasing speed control), end subscriptions, stop the reader
-        thread and, if the client opened the bus, shut it down. Idempotent."""
+        thread and, if the client opened the bus, shut it down. Idempotent.
+
+        Never raises because of what it closes: each layer is closed exactly once, and a
+        layer that fails to close (a stream whose release cannot be sent, a vanished adapter
+        that cannot be shut down) is logged and counted (``stats["transport"]
+        ["close_errors"]``, ``stats["client"]["close_errors"]``), so the error that ended
+        the session is the one the caller sees."""
         if self._closed:
             return
         self._closed = True
-        for stream in tuple(self._streams):
+        self._exit_guard.done = True
+        self._finalizer.detach()
+        try:
+            for stream in tuple(self._streams):
+                try:
+                    await stream.stop()
+                except DjirError as exc:
+                    # The bus may be gone; the gimbal's fail-safe takes over.
+                    if self._failed is None:
+                        self.close_errors += 1
+                        log.warning("closing: %s could not release: %s", type(stream).__name__, exc)
+            if self._background:  # releases whose callers were cancelled
+                await asyncio.gather(*self._background, return_exceptions=True)
+        finally:
+            closed = ClientClosedError("the client was closed")
+            self._transactions.fail_all(self._failed or closed)
             try:
-                await stream.stop()
-            except DjirError:
-                pass  # the bus may be gone; the gimbal's fail-safe takes over
-        if self._background:  # releases whose callers were cancelled
-            await asyncio.gather(*self._background, return_exceptions=True)
-        closed = ClientClosedError("the client was closed")
-        self._transactions.fail_all(self._failed or closed)
-        await self._dispatcher.close(self._failed)
-        self._transport.close()
+                await self._dispatcher.close(self._failed)
+            finally:
+                self._transport.close()
 
     async def __aenter__(self) -> Gimbal:
         if not self._started:
@@ -359,7 +471,10 @@ class Gimbal:
                 "pushes_received": self.pushes_received,
                 "other_packets": self.other_packets,
                 "callback_errors": self._dispatcher.callback_errors,
+                "callback_pushes_dropped": self._dispatcher.callback_dropped,
                 "receive_errors": self.receive_errors,
+                "close_errors": self.close_errors,
+                "unanswered": self.unanswered,
             },
         }
 
@@ -417,7 +532,7 @@ class Gimbal:
         self._transactions.fail_all(err)
         self._dispatcher.fail(err)
         for stream in tuple(self._streams):
-            stream._error = err
+            stream.fail(err)
 
     # -- raw access ---------------------------------------------------------------------------
 
@@ -434,10 +549,12 @@ class Gimbal:
             cmd, self.timeout if timeout is None else _check_timeout(timeout), retry or self.write_retry
         )
 
-    def send(self, cmd: Command) -> None:
-        """Send a command without asking for a reply (CmdType 0x00)."""
+    def send(self, cmd: Command) -> Sent:
+        """Send a command without asking for a reply (CmdType 0x00). Sent when this
+        returns; awaiting the result is optional (see :class:`Sent`)."""
         self._check_usable()
         self._transactions.send_no_reply(cmd)
+        return _SENT
 
     async def _call(self, cmd: Command, reply_type: type[R], *, read: bool) -> R:
         self._check_usable()
@@ -499,9 +616,10 @@ class Gimbal:
         await self.move_to(yaw, roll, pitch, duration=duration, relative=True, wait=wait)
 
     def speed_stream(self, rate_hz: float = 20.0, *, ignore_focal_length: bool = True) -> SpeedStream:
-        """A managed speed-control stream (``async with``); see :class:`SpeedStream`."""
+        """A managed speed-control stream (``async with``); see :class:`SpeedStream`.
+        ``await stream.wait_failed()`` ends as soon as the stream fails (dead adapter)."""
         self._check_usable()
-        return SpeedStream(self, rate_hz, ignore_focal_length=ignore_focal_length)
+        return SpeedStream(self._stream_link, rate_hz, ignore_focal_length=ignore_focal_length)
 
     async def send_speed(
         self, yaw: float = 0.0, roll: float = 0.0, pitch: float = 0.0, *, ignore_focal_length: bool = True
@@ -523,6 +641,9 @@ class Gimbal:
             raise NotReadyError(f"get_angles: the gimbal has no {want.name.lower()} angles yet (data_type 0)")
         if reply.data_type != want:
             raise ProtocolError(f"get_angles: asked for {want.name.lower()}, got data_type {reply.data_type.name}")
+        if self.legacy_angle_order is LegacyAngleOrder.YAW_PITCH_ROLL and self.reply_layout is ReplyLayout.LEGACY:
+            # The codec read the wire as yaw, roll, pitch: its "roll" is the second field.
+            return Angles(reply.yaw, reply.pitch, reply.roll)
         return Angles(reply.yaw, reply.roll, reply.pitch)
 
     async def get_attitude(self) -> Angles:
@@ -590,18 +711,30 @@ class Gimbal:
         return PushSubscription(self._dispatcher, _push_kind(kind), maxsize)
 
     @overload
-    def on_push(self, callback: PushCallback[Push], kind: None = None) -> Callable[[], None]: ...
+    def on_push(
+        self, callback: PushCallback[Push], kind: None = None, *, backlog: int = DEFAULT_CALLBACK_BACKLOG
+    ) -> Callable[[], None]: ...
     @overload
-    def on_push(self, callback: PushCallback[P], kind: type[P]) -> Callable[[], None]: ...
-    def on_push(self, callback: Callable[[Any], Any], kind: type[Any] | None = None) -> Callable[[], None]:
+    def on_push(
+        self, callback: PushCallback[P], kind: type[P], *, backlog: int = DEFAULT_CALLBACK_BACKLOG
+    ) -> Callable[[], None]: ...
+    def on_push(
+        self, callback: Callable[[Any], Any], kind: type[Any] | None = None, *, backlog: int = DEFAULT_CALLBACK_BACKLOG
+    ) -> Callable[[], None]:
         """Call ``callback(push)`` for each push of ``kind``; returns a function that
-        unsubscribes. A coroutine function runs as a task per push (owned by the client,
-        cancelled on close). Exceptions are logged and counted, never propagated into the
-        receive path."""
+        unsubscribes. Exceptions are logged and counted, never propagated into the receive
+        path.
+
+        A coroutine function runs in one task per callback (owned by the client, cancelled
+        on close), one push at a time in arrival order. Pushes that arrive while it is busy
+        wait, at most ``backlog`` of them: beyond that the *oldest* waiting push is dropped
+        and counted (``stats["client"]["callback_pushes_dropped"]``), so a slow callback
+        costs bounded memory and never more than one task, however fast the pushes come.
+        """
         self._check_usable()
         if not callable(callback):
             raise FieldRangeError("callback", callback, "a function or coroutine function")
-        return self._dispatcher.add_callback(_push_kind(kind), callback)
+        return self._dispatcher.add_callback(_push_kind(kind), callback, backlog)
 
     # -- version ------------------------------------------------------------------------------
 
@@ -610,9 +743,10 @@ class Gimbal:
         r = await self._call(ModuleVersion(device_id), ModuleVersionReply, read=True)
         return Version(r.device_id, r.version)
 
-    def announce_version(self, version: str | int, device_id: int = DEVICE_ID_SDK) -> None:
-        """Send the v2.5 host announcement (our device ID and version; no reply)."""
-        self.send(ModuleVersion(device_id, version))  # type: ignore[arg-type]  # parsed by the codec
+    def announce_version(self, version: str | int, device_id: int = DEVICE_ID_SDK) -> Sent:
+        """Send the v2.5 host announcement (our device ID and version; no reply). Sent
+        when this returns; awaiting the result is optional (see :class:`Sent`)."""
+        return self.send(ModuleVersion(device_id, version))  # type: ignore[arg-type]  # parsed by the codec
 
     # -- user parameters ----------------------------------------------------------------------
 
@@ -674,9 +808,36 @@ class Gimbal:
             raise FieldRangeError("mode", mode, "lock, yaw_follow, sport")
         await self._status(RecenterSelfieFollow(m, ModeAction.NONE))
 
-    async def toggle_active_track(self) -> None:
-        """Toggle ActiveTrack (0E/11 ``03``)."""
-        await self._status(ActiveTrack(TrackAction.TOGGLE))
+    async def toggle_active_track(self) -> bool:
+        """Toggle ActiveTrack (0E/11 ``03``).
+
+        The document shows no reply frame for 0E/11, and whether firmware answers is not
+        confirmed, so a reply is asked for but not depended on. Returns True when the gimbal
+        acknowledged the toggle, False when no reply came within the session's ``timeout``:
+        the toggle was sent once (never resent -- a second toggle would undo the first) and
+        is *assumed* to have been obeyed; only a camera check can tell. A refusal raises
+        :class:`GimbalRejectedError`; a dead adapter raises :class:`TransportError`.
+        """
+        return await self._reply_optional(ActiveTrack(TrackAction.TOGGLE), RetryPolicy.none())
+
+    async def _reply_optional(self, cmd: Command, retry: RetryPolicy) -> bool:
+        """Send ``cmd`` (whose reply the document does not show) asking for a reply: True if
+        acknowledged, False if none came (counted in ``unanswered``; accepted)."""
+        self._check_usable()
+        key = (cmd.CMD_SET, cmd.CMD_ID)
+        # Retrying only helps a gimbal known to answer: a silent one would cost a timeout each.
+        policy = retry if self._answers.get(key) else RetryPolicy.none()
+        try:
+            reply = await self._transactions.request(cmd, self.timeout, policy)
+        except CommandTimeoutError:
+            self.unanswered += 1
+            self._answers.setdefault(key, False)
+            log.debug("%s: no reply within %.0f ms (none documented): taken as sent", cmd.NAME, self.timeout * 1000)
+            return False
+        self._answers[key] = True
+        if not reply.ok:
+            raise GimbalRejectedError(cmd.NAME, int(reply.return_code), reply.return_code.meaning)
+        return True
 
     # -- auto-tune ----------------------------------------------------------------------------
 
@@ -686,8 +847,15 @@ class Gimbal:
         tune_type: AutoTuneType | str = AutoTuneType.DEFAULT,
         on_progress: Callable[[AutoTuneProgress], Awaitable[None] | None] | None = None,
         timeout: float = 300.0,
+        start_timeout: float = DEFAULT_START_TIMEOUT,
     ) -> AutoTuneProgress:
         """Run auto-tune (0E/0F) and follow its progress pushes (0E/10) until done.
+
+        The document shows no reply frame for 0E/0F, so auto-tune is judged by its 0E/10
+        pushes: a reply is asked for, and a refusal (return code) raises
+        :class:`GimbalRejectedError` with nothing started, but silence is not an error --
+        then the first progress push must come within ``start_timeout`` seconds, else
+        :class:`CommandTimeoutError` (and auto-tune stop is sent, in case it started).
 
         ``on_progress`` gets each :class:`AutoTuneProgress` (plain or async function).
         Returns the final progress (state ``done``); raises :class:`AutoTuneFailedError` on
@@ -695,27 +863,44 @@ class Gimbal:
         ``timeout`` seconds. Cancelling (or a timeout) sends auto-tune stop.
         """
         tt = AutoTuneType.coerce("tune_type", _upper(tune_type))
+        if isinstance(start_timeout, bool) or not isinstance(start_timeout, (int, float)) or not 0 < start_timeout <= 60:
+            raise FieldRangeError("start_timeout", start_timeout, "0..60 seconds")
         sub = self.subscribe(AutoTuneStatus)
         try:
+            loop = asyncio.get_running_loop()
             try:
-                await self._status(AutoTune(start=True, tune_type=tt))
+                answered = await self._reply_optional(AutoTune(start=True, tune_type=tt), RetryPolicy.none())
             except GimbalRejectedError:
                 raise  # refused: nothing started
             except BaseException:
-                # Cancelled, or no reply: the gimbal may well have started; stop it.
+                # Cancelled, or the adapter failed: the gimbal may well have started; stop it.
                 await asyncio.shield(self._stop_auto_tune_quietly())
                 raise
-            loop = asyncio.get_running_loop()
             deadline = loop.time() + timeout
+            if not answered:
+                # Silent firmware: a progress push shows that auto-tune started.
+                try:
+                    first = await sub.next(start_timeout)
+                except (TimeoutError, asyncio.TimeoutError):
+                    await asyncio.shield(self._stop_auto_tune_quietly())
+                    raise CommandTimeoutError("auto_tune", start_timeout) from None
+                except asyncio.CancelledError:
+                    await asyncio.shield(self._stop_auto_tune_quietly())
+                    raise
+            else:
+                first = None
             try:
                 while True:
                     remaining = deadline - loop.time()
                     if remaining <= 0:
                         raise TimeoutError
-                    try:
-                        status = await sub.next(remaining)
-                    except StopAsyncIteration:
-                        break
+                    if first is not None:  # the push that showed a silent gimbal started
+                        status, first = first, None
+                    else:
+                        try:
+                            status = await sub.next(remaining)
+                        except StopAsyncIteration:
+                            break
                     p = AutoTuneProgress(status.status, status.progress, status.error_code)
                     if on_progress is not None:
                         res = on_progress(p)
@@ -736,17 +921,19 @@ class Gimbal:
             sub.close()
 
     async def _stop_auto_tune_quietly(self) -> None:
-        # Retried like a speed release: stopping matters more than not repeating a stop.
+        # Retried like a speed release when the gimbal is known to answer 0E/0F: stopping
+        # matters more than not repeating a stop. A silent gimbal gets one stop.
         try:
-            reply = await self._transactions.request(AutoTune(start=False), self.timeout, self.release_retry)
-            if not reply.ok:
-                log.warning("auto-tune stop refused: %s", reply.return_code.meaning)
+            await self._reply_optional(AutoTune(start=False), self.release_retry)
         except DjirError as exc:
             log.warning("auto-tune stop failed: %s", exc)
 
-    async def stop_auto_tune(self) -> None:
-        """Stop a running auto-tune (0E/0F stop)."""
-        await self._status(AutoTune(start=False))
+    async def stop_auto_tune(self) -> bool:
+        """Stop a running auto-tune (0E/0F stop). Like the start, it has no documented
+        reply: True when the gimbal acknowledged, False when none came within ``timeout``
+        (the stop was sent; the next 0E/10 push shows the state). A refusal raises
+        :class:`GimbalRejectedError`."""
+        return await self._reply_optional(AutoTune(start=False), self.release_retry)
 
     # -- camera -------------------------------------------------------------------------------
 
@@ -774,14 +961,15 @@ class Gimbal:
 
     # -- focus motor --------------------------------------------------------------------------
 
-    def set_focus_position(self, position: int) -> None:
-        """Drive the focus motor to 0..4095 (0E/12 sub 0x01; no reply, so not awaited)."""
-        self.send(FocusSetPosition(position=position))
+    def set_focus_position(self, position: int) -> Sent:
+        """Drive the focus motor to 0..4095 (0E/12 sub 0x01; never answered). Validated and
+        sent when this returns; ``await`` it or not (see :class:`Sent`)."""
+        return self.send(FocusSetPosition(position=position))
 
     def focus_stream(self, rate_hz: float = 50.0, position: int | None = None) -> FocusStream:
         """A managed focus-position stream (``async with``); see :class:`FocusStream`."""
         self._check_usable()
-        return FocusStream(self, rate_hz, position)
+        return FocusStream(self._stream_link, rate_hz, position)
 
     async def calibrate_focus(
         self, operation: FocusCalibration | str = FocusCalibration.AUTO
@@ -798,10 +986,11 @@ class Gimbal:
 
     # -- external controller input ------------------------------------------------------------
 
-    def joystick(self, pitch: float = 0.0, roll: float = 0.0, yaw: float = 0.0) -> None:
-        """Joystick deflection per axis, -1.0..+1.0 (0E/0A type 1, ±15000 on the wire; no
-        reply). Like a physical stick, it must be sent repeatedly to keep moving."""
-        self.send(
+    def joystick(self, pitch: float = 0.0, roll: float = 0.0, yaw: float = 0.0) -> Sent:
+        """Joystick deflection per axis, -1.0..+1.0 (0E/0A type 1, ±15000 on the wire; never
+        answered). Like a physical stick, it must be sent repeatedly to keep moving. Sent
+        when this returns; ``await`` it or not (see :class:`Sent`)."""
+        return self.send(
             JoystickControl(
                 ControllerType.JOYSTICK,
                 _deflection("pitch", pitch, 15000),
@@ -810,9 +999,10 @@ class Gimbal:
             )
         )
 
-    def dial(self, value: float) -> None:
-        """Dial input -1.0..+1.0 (0E/0A type 2, ±2048 on the wire; no reply)."""
-        self.send(DialControl(ControllerType.DIAL, _deflection("value", value, 2048)))
+    def dial(self, value: float) -> Sent:
+        """Dial input -1.0..+1.0 (0E/0A type 2, ±2048 on the wire; never answered). Sent when
+        this returns; ``await`` it or not (see :class:`Sent`)."""
+        return self.send(DialControl(ControllerType.DIAL, _deflection("value", value, 2048)))
 
 
 class _Connecting:

@@ -7,8 +7,14 @@ speed means re-sending it. A stream re-sends the latest target at a fixed rate (
 the ``async with`` block -- normally, by exception or by cancellation -- sends zero speed
 and then releases control (ctrl bit 7 clear), waiting for the gimbal to acknowledge both.
 
-If the process dies (kill -9, power loss, cable pulled) nothing is sent: the gimbal's own
-fail-safe stops the motion at most 0.5 s after the last command it received.
+A stream left running when the interpreter exits (no ``async with``, no ``stop()``) is
+stopped by the session's exit guard (see :mod:`djir.client._exit`): zero speed and release
+are sent without waiting for the answer. If the process dies without running exit handlers
+(kill -9, ``os._exit``, power loss, cable pulled) nothing is sent: the gimbal's own fail-safe
+stops the motion at most 0.5 s after the last command it received.
+
+The stream talks to its session only through :class:`StreamHost` (what a stream may ask of
+the client); the session tells a stream that the transport failed with :meth:`_Stream.fail`.
 """
 
 from __future__ import annotations
@@ -17,19 +23,26 @@ import asyncio
 import math
 import time
 from dataclasses import dataclass, fields
-from typing import TYPE_CHECKING
+from collections.abc import Awaitable
+from typing import TYPE_CHECKING, Protocol
 
-from ..errors import DjirError, FieldRangeError, GimbalRejectedError
+from ..errors import ClientClosedError, DjirError, FieldRangeError, GimbalRejectedError
 from ..protocol.commands import FocusSetPosition, SpeedControl
-from ..protocol.commands._base import Reply
+from ..protocol.commands._base import Command, Reply
 from ..transaction import fresh
 
 if TYPE_CHECKING:
     from types import TracebackType
 
-    from .gimbal import Gimbal
-
-__all__ = ["SpeedStream", "FocusStream", "StreamStats", "FAILSAFE_S", "MIN_RATE_HZ", "MAX_RATE_HZ"]
+__all__ = [
+    "SpeedStream",
+    "FocusStream",
+    "StreamStats",
+    "StreamHost",
+    "FAILSAFE_S",
+    "MIN_RATE_HZ",
+    "MAX_RATE_HZ",
+]
 
 #: The gimbal stops obeying speed commands this long after the last one.
 FAILSAFE_S = 0.5
@@ -39,9 +52,39 @@ MIN_RATE_HZ = 8.0  # period 125 ms: two lost frames in a row still leave 125 ms 
 MAX_RATE_HZ = 200.0
 
 
+class StreamHost(Protocol):
+    """What a stream may ask of its session (the :class:`~djir.client.Gimbal` provides it).
+
+    The whole interface between the two: a stream never reaches into the client, and the
+    client tells a stream only that its transport failed (:meth:`_Stream.fail`).
+    """
+
+    def check_usable(self) -> None:
+        """Raise if the session cannot send (closed, failed, wrong event loop)."""
+
+    def attach(self, stream: _Stream) -> None:
+        """Register a running stream; RuntimeError if one of the same kind already runs."""
+
+    def detach(self, stream: _Stream) -> None:
+        """Forget a stream (idempotent)."""
+
+    def start_request(self, cmd: Command) -> asyncio.Future[Reply]:
+        """Send ``cmd`` and return the future of its reply (the session's timeout)."""
+
+    def release_request(self, cmd: Command) -> Awaitable[Reply]:
+        """Send ``cmd`` with the session's release retry policy and wait for its reply."""
+
+    def send_no_reply(self, cmd: Command) -> None:
+        """Send ``cmd`` without asking for a reply."""
+
+    def keep(self, task: asyncio.Future[None]) -> None:
+        """Own ``task`` until it ends: closing the session waits for it."""
+
+
 @dataclass
 class StreamStats:
-    """What a stream did; counters only grow."""
+    """What a speed or focus stream did; counters only grow. (Not the session's
+    :class:`~djir.transaction.TransactionStats` nor the transport's counters.)"""
 
     sent: int = 0
     acknowledged: int = 0
@@ -69,8 +112,8 @@ class _Stream:
     per refresh, and deadlines are absolute so the period does not drift.
     """
 
-    def __init__(self, gimbal: Gimbal, rate_hz: float) -> None:
-        self._gimbal = gimbal
+    def __init__(self, host: StreamHost, rate_hz: float) -> None:
+        self._host = host
         self.rate_hz = _check_rate(rate_hz)
         self.period = 1.0 / self.rate_hz
         self.stats = StreamStats()
@@ -80,6 +123,8 @@ class _Stream:
         self._started = False
         self._error: BaseException | None = None
         self._closed = False
+        #: Resolved when the stream ends: a result when closed, the error when it failed.
+        self._ended: asyncio.Future[None] | None = None
 
     @property
     def running(self) -> bool:
@@ -90,32 +135,75 @@ class _Stream:
         """Why the stream stopped on its own (transport failure), if it did."""
         return self._error
 
+    def fail(self, exc: BaseException) -> None:
+        """Stop the stream because of ``exc`` (the session calls this when its transport
+        fails). The first error is kept; :meth:`wait_failed` raises it at once."""
+        if self._error is None:
+            self._error = exc
+        handle, self._handle = self._handle, None
+        if handle is not None:
+            handle.cancel()
+        ended = self._ended
+        if ended is not None and not ended.done():
+            ended.set_exception(fresh(self._error))
+            ended.exception()  # retrieved: nobody may be waiting
+
+    def _mark_closed(self) -> None:
+        ended = self._ended
+        if ended is not None and not ended.done() and self._error is None:
+            ended.set_result(None)
+
+    async def wait_failed(self, timeout: float | None = None) -> bool:
+        """Wait until the stream ends; raise the error that ended it as soon as it
+        happens (a vanished adapter is noticed by the reader thread at once, a failed send
+        at the next tick, so within one period).
+
+        Returns True when the stream was closed normally (``stop()``, the end of its
+        ``async with``, the session's close), False if ``timeout`` seconds passed with the
+        stream still running. A long-running program can ``await`` it next to its work to
+        end within one period of a dead adapter instead of at the end of its sleep.
+        """
+        if self._error is not None:
+            raise fresh(self._error)
+        if self._closed and not self.running:
+            return True
+        if self._ended is None:
+            self._ended = asyncio.get_running_loop().create_future()
+        try:
+            await asyncio.wait_for(asyncio.shield(self._ended), timeout)
+        except (TimeoutError, asyncio.TimeoutError):
+            if self._ended.done():  # ended in the same instant
+                return await self.wait_failed(0)
+            return False
+        return True
+
     def _check(self) -> None:
         if self._error is not None:
             raise fresh(self._error)
         if self._closed:
-            from ..errors import ClientClosedError
-
             raise ClientClosedError("the stream is closed")
 
     async def start(self) -> None:
         if self._started:
             raise RuntimeError("stream already started")
         self._check()  # a stopped stream stays stopped: it must not take control again
-        self._gimbal._check_usable()
-        rival = next((st for st in self._gimbal._streams if type(st) is type(self) and st.running), None)
-        if rival is not None:
-            # Two streams would fight over the same axes (or the same lens), each undoing
-            # the other's command every period.
-            raise RuntimeError(f"a {type(self).__name__} is already running on this client; stop it first")
+        self._host.check_usable()
+        # attach() refuses a second running stream of the same kind: two would fight over
+        # the same axes (or the same lens), each undoing the other's command every period.
+        self._host.attach(self)
         self._started = True
-        self._tick()  # the first command goes out now, not one period later
-        self._check()
+        try:
+            self._tick()  # the first command goes out now, not one period later
+            self._check()
+        except BaseException:
+            self._host.detach(self)
+            raise
         loop = asyncio.get_running_loop()
         self._loop = loop
+        if self._ended is None:
+            self._ended = loop.create_future()
         self._deadline = loop.time() + self.period
         self._handle = loop.call_at(self._deadline, self._on_timer)
-        self._gimbal._streams.add(self)  # type: ignore[arg-type]
 
     def _on_timer(self) -> None:
         loop = self._loop
@@ -123,7 +211,7 @@ class _Stream:
         try:
             self._tick()
         except Exception as exc:  # a bug: stop (the gimbal's fail-safe takes over), keep the error
-            self._error = exc
+            self.fail(exc)
         if self._error is not None:
             self._handle = None
             return
@@ -139,11 +227,22 @@ class _Stream:
     def _tick(self) -> None:
         raise NotImplementedError
 
+    def exit_commands(self) -> tuple[Command, ...]:
+        """What to send when the stream is abandoned at interpreter exit."""
+        return ()
+
+    def _halt(self) -> None:
+        """Stop re-sending at once, without a release (the exit guard sends
+        :meth:`exit_commands` itself)."""
+        self._closed = True
+        self._stop_timer()
+        self._mark_closed()
+
     def _stop_timer(self) -> None:
         handle, self._handle = self._handle, None
         if handle is not None:
             handle.cancel()
-        self._gimbal._streams.discard(self)  # type: ignore[arg-type]
+        self._host.detach(self)
 
     async def stop(self) -> None:
         raise NotImplementedError
@@ -167,8 +266,8 @@ class SpeedStream(_Stream):
     On exit: zero speed, then release of control, both acknowledged.
     """
 
-    def __init__(self, gimbal: Gimbal, rate_hz: float = 20.0, *, ignore_focal_length: bool = True) -> None:
-        super().__init__(gimbal, rate_hz)
+    def __init__(self, host: StreamHost, rate_hz: float = 20.0, *, ignore_focal_length: bool = True) -> None:
+        super().__init__(host, rate_hz)
         self.ignore_focal_length = ignore_focal_length
         self._cmd = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=ignore_focal_length)
         self._last_ack: float | None = None
@@ -186,9 +285,9 @@ class SpeedStream(_Stream):
 
     def _tick(self) -> None:
         try:
-            fut = self._gimbal._transactions.start(self._cmd, self._gimbal.timeout)
+            fut = self._host.start_request(self._cmd)
         except DjirError as exc:
-            self._error = exc
+            self.fail(exc)
             return
         self.stats.sent += 1
         fut.add_done_callback(self._on_ack)
@@ -220,24 +319,32 @@ class SpeedStream(_Stream):
         # Shielded, and owned by the client: a further cancellation of the caller must not
         # leave the gimbal without its zero speed and release (close() waits for them).
         task = asyncio.ensure_future(self._stop_and_release())
-        self._gimbal._background.add(task)
+        self._host.keep(task)
         task.add_done_callback(self._release_done)
         await asyncio.shield(task)
 
     def _release_done(self, task: asyncio.Future[None]) -> None:
-        self._gimbal._background.discard(task)
         if not task.cancelled():
             task.exception()  # retrieved: a caller that was cancelled meanwhile cannot
+        self._mark_closed()
+
+    def exit_commands(self) -> tuple[Command, ...]:
+        return self.release_commands()
+
+    def release_commands(self) -> tuple[SpeedControl, SpeedControl]:
+        """Zero speed (still in control), then the release: what ending the stream sends."""
+        f = self.ignore_focal_length
+        return (
+            SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=f),
+            SpeedControl(0.0, 0.0, 0.0, take_control=False, ignore_focal_length=f),
+        )
 
     async def _stop_and_release(self) -> None:
         self._stop_timer()
         if self._error is not None:
             raise fresh(self._error)
-        g = self._gimbal
-        zero = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=self.ignore_focal_length)
-        release = SpeedControl(0.0, 0.0, 0.0, take_control=False, ignore_focal_length=self.ignore_focal_length)
-        for cmd in (zero, release):
-            reply = await g._transactions.request(cmd, g.timeout, g.release_retry)
+        for cmd in self.release_commands():
+            reply = await self._host.release_request(cmd)
             if not reply.ok:
                 raise GimbalRejectedError(cmd.NAME, int(reply.return_code), reply.return_code.meaning)
 
@@ -251,8 +358,8 @@ class FocusStream(_Stream):
     ``rate_hz``. Useful to follow a focus wheel or a lens map smoothly; on exit the stream
     simply stops and the motor stays where it is."""
 
-    def __init__(self, gimbal: Gimbal, rate_hz: float = 50.0, position: int | None = None) -> None:
-        super().__init__(gimbal, rate_hz)
+    def __init__(self, host: StreamHost, rate_hz: float = 50.0, position: int | None = None) -> None:
+        super().__init__(host, rate_hz)
         self._cmd: FocusSetPosition | None = None if position is None else FocusSetPosition(position=position)
 
     def set(self, position: int) -> None:
@@ -269,9 +376,9 @@ class FocusStream(_Stream):
         if cmd is None:
             return
         try:
-            self._gimbal._transactions.send_no_reply(cmd)
+            self._host.send_no_reply(cmd)
         except DjirError as exc:
-            self._error = exc
+            self.fail(exc)
             return
         self.stats.sent += 1
 
@@ -282,6 +389,7 @@ class FocusStream(_Stream):
         self._stop_timer()
         if self._error is not None:
             raise fresh(self._error)
+        self._mark_closed()
 
     async def __aenter__(self) -> FocusStream:
         await self.start()

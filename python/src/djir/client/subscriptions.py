@@ -2,7 +2,9 @@
 
 Pushes arrive on the event loop from the transport. Each subscription has its own bounded
 buffer: a slow consumer loses its *oldest* pushes (counted in ``dropped``), never blocks the
-receive path and never delays replies to other callers.
+receive path and never delays replies to other callers. Async callbacks are bounded the same
+way: one task per callback runs them one push at a time, with at most ``backlog`` pushes
+waiting (the oldest dropped beyond, counted in ``Dispatcher.callback_dropped``).
 """
 
 from __future__ import annotations
@@ -17,7 +19,10 @@ from typing import Any, Generic, TypeVar
 from ..errors import ClientClosedError, DjirError
 from ..protocol.commands._base import Push
 
-__all__ = ["PushSubscription", "PushCallback", "Dispatcher"]
+__all__ = ["PushSubscription", "PushCallback", "Dispatcher", "DEFAULT_CALLBACK_BACKLOG"]
+
+#: Pushes that may wait for a busy async callback before the oldest is dropped.
+DEFAULT_CALLBACK_BACKLOG = 16
 
 P = TypeVar("P", bound=Push)
 log = logging.getLogger("djir.client")
@@ -121,23 +126,49 @@ def _wake(waiter: asyncio.Future[None]) -> None:
         waiter.set_result(None)
 
 
+class _Callback:
+    """One registered callback. A plain function is called in the receive path; a
+    coroutine function gets one worker task at a time, fed from a bounded backlog."""
+
+    __slots__ = ("backlog", "fn", "is_async", "kind", "pending", "task")
+
+    def __init__(self, kind: type[Push], fn: Callable[[Any], Any], backlog: int) -> None:
+        self.kind = kind
+        self.fn = fn
+        self.backlog = backlog
+        self.is_async = inspect.iscoroutinefunction(fn) or inspect.iscoroutinefunction(
+            getattr(fn, "__call__", None)  # noqa: B004 - an object with an async __call__
+        )
+        self.pending: collections.deque[Push] = collections.deque()
+        self.task: asyncio.Future[None] | None = None
+
+
 class Dispatcher:
     """Fans pushes out to subscriptions and callbacks; owns the callback tasks."""
 
     def __init__(self) -> None:
         self._subs: list[PushSubscription[Any]] = []
-        self._callbacks: list[tuple[type[Push], Callable[[Any], Any]]] = []
-        #: Callback tasks still running, with the callback's coroutine.
-        self._tasks: dict[asyncio.Future[None], Awaitable[Any]] = {}
+        self._callbacks: list[_Callback] = []
+        #: Callback tasks still running, with the coroutine each is awaiting (if any).
+        self._tasks: dict[asyncio.Future[None], list[Awaitable[Any]]] = {}
         self.callback_errors = 0
+        #: Pushes dropped (oldest first) because an async callback's backlog was full.
+        self.callback_dropped = 0
 
-    def add_callback(self, kind: type[P], callback: PushCallback[P]) -> Callable[[], None]:
-        entry = (kind, callback)
+    def add_callback(
+        self, kind: type[P], callback: PushCallback[P], backlog: int = DEFAULT_CALLBACK_BACKLOG
+    ) -> Callable[[], None]:
+        if isinstance(backlog, bool) or not isinstance(backlog, int) or backlog < 1:
+            from ..errors import FieldRangeError
+
+            raise FieldRangeError("backlog", backlog, "integer >= 1")
+        entry = _Callback(kind, callback, backlog)
         self._callbacks.append(entry)
 
         def remove() -> None:
             if entry in self._callbacks:
                 self._callbacks.remove(entry)
+            entry.pending.clear()
 
         return remove
 
@@ -145,22 +176,58 @@ class Dispatcher:
         for sub in tuple(self._subs):
             if isinstance(push, sub.kind):
                 sub._put(push)
-        for kind, cb in tuple(self._callbacks):
-            if not isinstance(push, kind):
+        for cb in tuple(self._callbacks):
+            if not isinstance(push, cb.kind):
+                continue
+            if cb.is_async or cb.task is not None:
+                self._queue(cb, push)
                 continue
             try:
-                result = cb(push)
+                result = cb.fn(push)
             except Exception:
                 self.callback_errors += 1
-                log.exception("push callback %r raised", cb)
+                log.exception("push callback %r raised", cb.fn)
                 continue
-            if inspect.isawaitable(result):
-                task = asyncio.ensure_future(self._run(result))
-                self._tasks[task] = result
-                task.add_done_callback(self._forget)
+            if inspect.isawaitable(result):  # a plain function that returned an awaitable
+                cb.is_async = True
+                self._start_worker(cb, result)
+
+    def _queue(self, cb: _Callback, push: Push) -> None:
+        if len(cb.pending) >= cb.backlog:
+            cb.pending.popleft()
+            self.callback_dropped += 1
+        cb.pending.append(push)
+        if cb.task is None:
+            self._start_worker(cb, None)
+
+    def _start_worker(self, cb: _Callback, first: Awaitable[Any] | None) -> None:
+        current: list[Awaitable[Any]] = [] if first is None else [first]
+        task = asyncio.ensure_future(self._work(cb, current))
+        cb.task = task
+        self._tasks[task] = current
+        task.add_done_callback(self._forget)
 
     def _forget(self, task: asyncio.Future[None]) -> None:
         self._tasks.pop(task, None)
+
+    async def _work(self, cb: _Callback, current: list[Awaitable[Any]]) -> None:
+        try:
+            while True:
+                if current:
+                    await self._run(current[0])
+                    current.clear()
+                if not cb.pending:
+                    return
+                try:
+                    aw = cb.fn(cb.pending.popleft())
+                except Exception:
+                    self.callback_errors += 1
+                    log.exception("push callback %r raised", cb.fn)
+                    continue
+                if inspect.isawaitable(aw):
+                    current.append(aw)
+        finally:
+            cb.task = None
 
     async def _run(self, aw: Awaitable[Any]) -> None:
         try:
@@ -176,15 +243,18 @@ class Dispatcher:
         for sub in tuple(self._subs):
             sub._finish(exc if exc is not None and not isinstance(exc, ClientClosedError) else None)
         self._subs.clear()
+        for cb in self._callbacks:
+            cb.pending.clear()
         self._callbacks.clear()
         pending = dict(self._tasks)
         for t in pending:
             t.cancel()
         if pending:
             await asyncio.gather(*pending, return_exceptions=True)
-        for aw in pending.values():
-            if inspect.iscoroutine(aw):
-                aw.close()  # cancelled before it ever ran: close it, no "never awaited"
+        for current in pending.values():
+            for aw in current:
+                if inspect.iscoroutine(aw):
+                    aw.close()  # cancelled before it ever ran: close it, no "never awaited"
 
     def fail(self, exc: DjirError) -> None:
         for sub in tuple(self._subs):

@@ -6,12 +6,18 @@ lifetime is explicit: ``with SyncGimbal.connect(...) as g:`` or ``g.close()``; t
 ends on close. Callbacks (``on_push``, ``on_progress``) run in that loop thread: keep them
 short, and do not call the blocking SyncGimbal methods from inside them (that would wait
 on the thread that is running the callback).
+
+Every public :class:`SyncGimbal` method's docstring is the :class:`Gimbal` method's, with a
+note on what blocking means for it (set at import, by :func:`_adopt_docs`), so
+``help(SyncGimbal.move_to)`` says what ``help(Gimbal.move_to)`` says.
 """
 
 from __future__ import annotations
 
 import asyncio
 import concurrent.futures
+import inspect
+import logging
 import threading
 from collections.abc import Callable, Coroutine, Iterator
 from types import TracebackType
@@ -19,6 +25,7 @@ from typing import Any, Generic, TypeVar, overload
 
 import can
 
+from ..angle_order import LegacyAngleOrder
 from ..errors import ClientClosedError, DjirError
 from ..protocol.commands import (
     DEVICE_ID_SDK,
@@ -32,8 +39,8 @@ from ..protocol.commands import (
 )
 from ..protocol.commands._base import Command, Push, Reply
 from ..protocol.message import ReplyLayout
-from ..transaction import RetryPolicy
-from .gimbal import DEFAULT_READ_RETRY, DEFAULT_TIMEOUT, Gimbal
+from ..transaction import RetryPolicy, TransactionStats, fresh
+from .gimbal import DEFAULT_READ_RETRY, DEFAULT_REPLY_TIMEOUT, DEFAULT_START_TIMEOUT, Gimbal
 from .results import (
     AngleLimits,
     Angles,
@@ -129,15 +136,17 @@ class SyncGimbal:
         channel: object,
         bitrate: int | None = 1_000_000,
         *,
-        timeout: float = DEFAULT_TIMEOUT,
+        timeout: float = DEFAULT_REPLY_TIMEOUT,
         read_retry: RetryPolicy = DEFAULT_READ_RETRY,
         write_retry: RetryPolicy | None = None,
         release_retry: RetryPolicy | None = None,
         set_filters: bool = True,
         check: bool = True,
+        legacy_angle_order: LegacyAngleOrder | str = LegacyAngleOrder.YAW_ROLL_PITCH,
         **bus_kwargs: Any,
     ) -> SyncGimbal:
-        """Open the adapter with python-can and start a session (see :meth:`Gimbal.connect`)."""
+        """Returns a started :class:`SyncGimbal` (use it with ``with``); the loop thread is
+        stopped again if opening fails."""
         self = cls.__new__(cls)
         self._lt = _LoopThread()
         try:
@@ -153,6 +162,7 @@ class SyncGimbal:
                         release_retry=release_retry,
                         set_filters=set_filters,
                         check=check,
+                        legacy_angle_order=legacy_angle_order,
                         **bus_kwargs,
                     )
                 )
@@ -166,14 +176,17 @@ class SyncGimbal:
     # -- life cycle -----------------------------------------------------------------------------
 
     def close(self) -> None:
-        """Close the session (releasing any speed stream) and end the loop thread. Idempotent."""
+        """Blocks until the session is closed and the loop thread has ended. Idempotent."""
         if self._closed:
             return
         self._closed = True
         try:
             self._lt.run(self._g.close())
         finally:
-            self._lt.stop()
+            try:
+                self._lt.stop()
+            except Exception as exc:  # never replace the close's own error (or the caller's)
+                _log.warning("stopping the djir loop thread failed: %s", exc)
 
     def __enter__(self) -> SyncGimbal:
         return self
@@ -224,6 +237,27 @@ class SyncGimbal:
     @property
     def stats(self) -> dict[str, dict[str, int]]:
         return self._g.stats
+
+    @property
+    def transaction_stats(self) -> TransactionStats:
+        return self._g.transaction_stats
+
+    @property
+    def interface(self) -> str | None:
+        return self._g.interface
+
+    @property
+    def channel(self) -> object:
+        return self._g.channel
+
+    @property
+    def hardware_filter(self) -> bool:
+        return self._g.hardware_filter
+
+    @property
+    def legacy_angle_order(self) -> LegacyAngleOrder:
+        """How legacy-layout 0E/02 replies are read (see :class:`Gimbal`)."""
+        return self._g.legacy_angle_order
 
     # -- raw ------------------------------------------------------------------------------------
 
@@ -304,9 +338,11 @@ class SyncGimbal:
         """``for push in g.subscribe(ParameterPush)``; ``sub.get(timeout)`` for one."""
         return SyncSubscription(self, self._call(lambda: self._g.subscribe(kind, maxsize=maxsize)))
 
-    def on_push(self, callback: Callable[[Any], Any], kind: type[Any] | None = None) -> Callable[[], None]:
-        """Like :meth:`Gimbal.on_push`; the callback runs in the loop thread."""
-        remove = self._call(lambda: self._g.on_push(callback, kind))
+    def on_push(
+        self, callback: Callable[[Any], Any], kind: type[Any] | None = None, *, backlog: int = 16
+    ) -> Callable[[], None]:
+        """The callback runs in the loop thread; the returned function unsubscribes."""
+        remove = self._call(lambda: self._g.on_push(callback, kind, backlog=backlog))
 
         def unsubscribe() -> None:
             if not self._closed:
@@ -352,8 +388,8 @@ class SyncGimbal:
     def set_follow_mode(self, mode: FollowMode | str) -> None:
         self._run(self._g.set_follow_mode(mode))
 
-    def toggle_active_track(self) -> None:
-        self._run(self._g.toggle_active_track())
+    def toggle_active_track(self) -> bool:
+        return self._run(self._g.toggle_active_track())
 
     def auto_tune(
         self,
@@ -361,13 +397,16 @@ class SyncGimbal:
         tune_type: AutoTuneType | str = AutoTuneType.DEFAULT,
         on_progress: Callable[[AutoTuneProgress], Any] | None = None,
         timeout: float = 300.0,
+        start_timeout: float = DEFAULT_START_TIMEOUT,
     ) -> AutoTuneProgress:
         """Blocks until auto-tune ends; ``on_progress`` runs in the loop thread.
         Ctrl-C cancels it, which sends auto-tune stop."""
-        return self._run(self._g.auto_tune(tune_type=tune_type, on_progress=on_progress, timeout=timeout))
+        return self._run(
+            self._g.auto_tune(tune_type=tune_type, on_progress=on_progress, timeout=timeout, start_timeout=start_timeout)
+        )
 
-    def stop_auto_tune(self) -> None:
-        self._run(self._g.stop_auto_tune())
+    def stop_auto_tune(self) -> bool:
+        return self._run(self._g.stop_auto_tune())
 
     # -- camera, focus, external input ----------------------------------------------------------
 
@@ -422,6 +461,26 @@ class _SyncStream:
     @property
     def running(self) -> bool:
         return self._stream.running
+
+    @property
+    def error(self) -> BaseException | None:
+        """Why the stream stopped on its own (transport failure), if it did."""
+        return self._stream.error
+
+    def wait_failed(self, timeout: float | None = None) -> bool:
+        """Block until the stream ends, at most ``timeout`` seconds (None: no limit).
+
+        Returns True when it was closed normally, False when the timeout passed with the
+        stream still running; raises the error that ended it (a :class:`TransportError`
+        when the adapter vanished) as soon as it happens, within one period. A script can
+        use it as its sleep: ``while s.wait_failed(0.1) is False: ...`` ends at once on a
+        dead adapter instead of at the end of a ``time.sleep``.
+        """
+        if self._owner.closed:
+            if self._stream.error is not None:
+                raise fresh(self._stream.error)
+            return True
+        return self._owner._run(self._stream.wait_failed(timeout))
 
     def start(self) -> None:
         self._owner._run(self._stream.start())
@@ -519,3 +578,36 @@ class SyncSubscription(Generic[P]):
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+_log = logging.getLogger("djir.client")
+
+#: What blocking means, for SyncGimbal methods that have no note of their own.
+_DEFAULT_NOTE = "Blocking: runs the coroutine on the SyncGimbal's loop thread and waits for its result."
+
+
+def _adopt_docs() -> None:
+    """Give every public SyncGimbal method and property the docstring of its Gimbal twin,
+    followed by the SyncGimbal's own note (its hand-written docstring, which only says what
+    differs), or the default note."""
+    for name, member in list(vars(SyncGimbal).items()):
+        if name.startswith("_"):
+            continue
+        twin = inspect.getattr_static(Gimbal, name, None)
+        if twin is None:
+            continue
+        target = member.fget if isinstance(member, property) else getattr(member, "__func__", member)
+        source = twin.fget if isinstance(twin, property) else getattr(twin, "__func__", twin)
+        base = inspect.cleandoc(source.__doc__ or "")
+        if not base:
+            continue
+        own = inspect.cleandoc(target.__doc__ or "")
+        note = own if own else ("" if isinstance(member, property) else _DEFAULT_NOTE)
+        doc = base + ("\n\n" + note if note else "")
+        if isinstance(member, property):
+            setattr(SyncGimbal, name, property(member.fget, member.fset, member.fdel, doc))
+        else:
+            target.__doc__ = doc
+
+
+_adopt_docs()

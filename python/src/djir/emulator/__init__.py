@@ -1,7 +1,7 @@
 """A virtual DJI RS gimbal: answers the DJI R SDK protocol on any python-can bus.
 
 Every test, the demo and every user without hardware runs against it. It answers the way
-current firmware does (``PROTOCOL-NOTES.md``); ``docs/emulator.md`` lists what is modelled,
+current firmware does (``docs/protocol.md``); ``docs/emulator.md`` lists what is modelled,
 what is simplified and where each behaviour comes from.
 
 Public API::
@@ -19,7 +19,7 @@ Public API::
     clock.advance(0.5)                     # motion, fail-safe, pushes, auto-tune, background
                                            # traffic and delayed replies, deterministically
 
-    emu.state    # GimbalState snapshot: attitude, joint, handle, limits, stiffness, push,
+    emu.state    # EmulatorState snapshot: attitude, joint, handle, limits, stiffness, push,
                  # modes, user parameters, recording, focus, auto-tune, ...
     emu.stats    # EmulatorStats snapshot: packets received, bad CRC dropped, replies sent, ...
     emu.configure(layout="legacy", faults=Faults(drop=0.2, seed=1))   # change while running
@@ -49,7 +49,7 @@ from .emulator import FOCUS_WHEEL_ID, HEARTBEAT_ID, Emulator
 from .host import HostLink, HostTimeout
 from .model import GimbalModel, Rejected
 from .slcan import SlcanPtyBus
-from .state import Angles, AutoTuneInfo, EmulatorStats, FocusInfo, GimbalState, Limits, Stiffness
+from .state import EmuAngles, AutoTuneInfo, EmulatorStats, FocusInfo, EmulatorState, Limits, EmuStiffness
 
 __all__ = [
     "Emulator",
@@ -59,11 +59,11 @@ __all__ = [
     "RealClock",
     "VirtualClock",
     "TimerHandle",
-    "GimbalState",
+    "EmulatorState",
     "EmulatorStats",
-    "Angles",
+    "EmuAngles",
     "Limits",
-    "Stiffness",
+    "EmuStiffness",
     "AutoTuneInfo",
     "FocusInfo",
     "GimbalModel",

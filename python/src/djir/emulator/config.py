@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..angle_order import LegacyAngleOrder
 from ..errors import FieldRangeError
 from ..protocol.commands.gimbal import parse_version
 from ..protocol.message import ReplyLayout
@@ -110,6 +111,13 @@ class EmulatorConfig:
     ``camera_connected``: with False, camera commands fail with return code 0x02.
     ``joint_yaw_reversed``: report joint yaw with the opposite sign (0E/02 joint and the
     push), as some models do: positive yaw speed then *decreases* the reported joint yaw.
+    ``silent_autotune_track``: never answer 0E/0F (auto-tune start/stop) and 0E/11
+    (ActiveTrack), as the document shows no reply frame for them (the commands still act;
+    auto-tune still pushes its 0E/10 progress). Default False: answer them, as other
+    commands.
+    ``legacy_angle_order``: the order of the angles in *legacy-layout* 0E/02 replies,
+    ``"yaw_roll_pitch"`` (the document) or ``"yaw_pitch_roll"`` (the quirk ArduPilot's driver
+    reads from old firmware); the latest layout always uses the document's order.
     ``faults``: see :class:`Faults`. ``seed`` drives the noise and background payloads.
     """
 
@@ -130,6 +138,8 @@ class EmulatorConfig:
     focus_wheel_hz: float = 0.0
     camera_connected: bool = True
     joint_yaw_reversed: bool = False
+    silent_autotune_track: bool = False
+    legacy_angle_order: LegacyAngleOrder | str = LegacyAngleOrder.YAW_ROLL_PITCH
     faults: Faults = field(default_factory=Faults)
     seed: int = 0
 
@@ -166,7 +176,10 @@ class EmulatorConfig:
         object.__setattr__(self, "noise_deg", float(self.noise_deg))
         object.__setattr__(self, "heartbeat_hz", _rate("heartbeat_hz", self.heartbeat_hz, 20000.0))
         object.__setattr__(self, "focus_wheel_hz", _rate("focus_wheel_hz", self.focus_wheel_hz, 20000.0))
-        for name in ("camera_connected", "joint_yaw_reversed"):
+        object.__setattr__(
+            self, "legacy_angle_order", LegacyAngleOrder.coerce("legacy_angle_order", self.legacy_angle_order)
+        )
+        for name in ("camera_connected", "joint_yaw_reversed", "silent_autotune_track"):
             if not isinstance(getattr(self, name), bool):
                 raise FieldRangeError(name, getattr(self, name), "true or false")
         if not isinstance(self.faults, Faults):

@@ -22,6 +22,7 @@ from typing import Any
 
 import can
 
+from ..angle_order import LegacyAngleOrder
 from ..errors import DecodeError
 from ..protocol.commands import gimbal as g
 from ..protocol.commands._base import Command, Push, Reply, ReturnCode, StatusReply
@@ -33,13 +34,13 @@ from ..protocol.stream import StreamError
 from .clock import Clock, RealClock, TimerHandle, VirtualClock
 from .config import EmulatorConfig, Faults
 from .model import GimbalModel, Rejected
-from .state import EmulatorStats, GimbalState
+from .state import EmulatorStats, EmulatorState
 
 __all__ = ["Emulator", "HEARTBEAT_ID", "FOCUS_WHEEL_ID"]
 
 _log = logging.getLogger("djir.emulator")
 
-#: Background traffic IDs (PROTOCOL-NOTES, CAN transport).
+#: Background traffic IDs (docs/protocol.md, Transport).
 HEARTBEAT_ID = 0x426
 FOCUS_WHEEL_ID = 0x530
 
@@ -206,7 +207,7 @@ class Emulator:
         return path if isinstance(path, str) else None
 
     @property
-    def state(self) -> GimbalState:
+    def state(self) -> EmulatorState:
         """A snapshot of the model, brought up to the clock's current time."""
         with self._lock:
             self._update_model()
@@ -417,6 +418,9 @@ class Emulator:
             if want_reply:
                 self._reply(cmd_set, cmd_id, StatusReply(ReturnCode.UNDEFINED_ERROR), pkt.seq)
             return
+        if reply is not None and self._config.silent_autotune_track and isinstance(cmd, (g.AutoTune, g.ActiveTrack)):
+            reply = None  # the document shows no reply frame for 0E/0F and 0E/11
+            note += "; silent_autotune_track"
         answered = want_reply and reply is not None
         self._say(f"seq {pkt.seq:#06x} {key} {spec.name}: {note}" + ("" if answered else " (no reply)"))
         if answered:
@@ -595,7 +599,15 @@ class Emulator:
         self._transmit(raw)
 
     def _reply(self, cmd_set: int, cmd_id: int, reply: Reply, seq: int) -> None:
-        raw = reply_packet(cmd_set, cmd_id, reply, seq, layout=self._config.layout).encode()
+        config = self._config
+        if (
+            isinstance(reply, g.AnglesReply)
+            and config.layout is ReplyLayout.LEGACY
+            and config.legacy_angle_order is LegacyAngleOrder.YAW_PITCH_ROLL
+        ):
+            # The quirk: yaw, pitch, roll on the wire where the document has yaw, roll, pitch.
+            reply = dataclasses.replace(reply, roll=reply.pitch, pitch=reply.roll)
+        raw = reply_packet(cmd_set, cmd_id, reply, seq, layout=config.layout).encode()
         self._faulty_send(raw)
 
     def _faulty_send(self, raw: bytes) -> None:

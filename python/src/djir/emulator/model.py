@@ -20,15 +20,15 @@ from ..protocol.commands import gimbal as g
 from ..protocol.commands import user_params as up
 from ..protocol.commands._base import Command, Reply, ReturnCode, StatusReply
 from .config import EmulatorConfig
-from .state import Angles, AutoTuneInfo, FocusInfo, GimbalState, Limits, Stiffness
+from .state import EmuAngles, AutoTuneInfo, FocusInfo, EmulatorState, Limits, EmuStiffness
 
 __all__ = ["GimbalModel", "Rejected", "AXES", "V25_POSITION_RANGE", "V25_LIMIT_RANGE"]
 
 AXES = ("yaw", "roll", "pitch")
 
-#: Position-control target ranges of protocol v2.5 (PROTOCOL-NOTES), degrees.
+#: Position-control target ranges of protocol v2.5 (docs/protocol.md, 0E/00), degrees.
 V25_POSITION_RANGE = {"yaw": (-180.0, 180.0), "roll": (-30.0, 30.0), "pitch": (-56.0, 146.0)}
-#: Angle-limit ranges of protocol v2.5 (PROTOCOL-NOTES), degrees.
+#: Angle-limit ranges of protocol v2.5 (docs/protocol.md, 0E/03), degrees.
 V25_LIMIT_RANGE = {"pitch_max": 145, "pitch_min": 55, "yaw_max": 179, "yaw_min": 179, "roll_max": 30, "roll_min": 30}
 
 _JOYSTICK_FULL = 15000
@@ -87,7 +87,7 @@ class GimbalModel:
         self.joint = {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}
         self.handle = {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}
         self.limits = Limits()
-        self.stiffness = Stiffness()
+        self.stiffness = EmuStiffness()
         self.motion = "idle"
         self._move: _Move | None = None
         self.velocity = {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}
@@ -241,7 +241,7 @@ class GimbalModel:
     def reported_joint(self) -> dict[str, float]:
         joint = self._noisy(self.joint)
         if self.config.joint_yaw_reversed:
-            joint["yaw"] = -joint["yaw"]  # the sign quirk of some models (PROTOCOL-NOTES, 0E/01)
+            joint["yaw"] = -joint["yaw"]  # the sign quirk of some models (docs/protocol.md, 0E/01)
         return joint
 
     def parameter_push(self) -> g.ParameterPush:
@@ -274,16 +274,16 @@ class GimbalModel:
             progress = 100
         return g.AutoTuneStatus(status=status, progress=progress)
 
-    def snapshot(self) -> GimbalState:
+    def snapshot(self) -> EmulatorState:
         move = self._move
-        return GimbalState(
+        return EmulatorState(
             time=self.t,
-            attitude=Angles(**self.attitude()),
-            joint=Angles(**self.joint),
-            handle=Angles(**self.handle),
+            attitude=EmuAngles(**self.attitude()),
+            joint=EmuAngles(**self.joint),
+            handle=EmuAngles(**self.handle),
             motion=self.motion,
-            target=None if move is None else Angles(**self._target_attitude(move.end)),
-            velocity=Angles(**self.velocity),
+            target=None if move is None else EmuAngles(**self._target_attitude(move.end)),
+            velocity=EmuAngles(**self.velocity),
             speed_control=self.motion == "speed",
             limits=self.limits,
             stiffness=self.stiffness,
@@ -292,7 +292,7 @@ class GimbalModel:
             orientation=self.orientation,
             follow_mode=self.follow_mode,
             selfie=self.selfie,
-            user_params=GimbalState.freeze_params(self.user_params),
+            user_params=EmulatorState.freeze_params(self.user_params),
             autotune=AutoTuneInfo(self.autotune_status, self.autotune_push(self.t).progress, self.autotune_type),
             active_track=self.active_track,
             recording=self.recording,
@@ -465,7 +465,7 @@ class GimbalModel:
     def _set_stiffness(self, cmd: g.SetMotorStiffness, now: float) -> tuple[Reply | None, str]:
         if not cmd.apply:
             return StatusReply(), "no-op"
-        self.stiffness = Stiffness(pitch=cmd.pitch, roll=cmd.roll, yaw=cmd.yaw)
+        self.stiffness = EmuStiffness(pitch=cmd.pitch, roll=cmd.roll, yaw=cmd.yaw)
         return StatusReply(), f"stiffness pitch {cmd.pitch} roll {cmd.roll} yaw {cmd.yaw}"
 
     def _get_stiffness(self, cmd: g.GetMotorStiffness, now: float) -> tuple[Reply | None, str]:

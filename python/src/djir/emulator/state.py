@@ -14,18 +14,18 @@ from types import MappingProxyType
 from ..protocol.commands.gimbal import AutoTuneState, AutoTuneType, FocusCalibrationState, FollowMode, Orientation
 
 __all__ = [
-    "Angles",
+    "EmuAngles",
     "Limits",
-    "Stiffness",
+    "EmuStiffness",
     "AutoTuneInfo",
     "FocusInfo",
-    "GimbalState",
+    "EmulatorState",
     "EmulatorStats",
 ]
 
 
 @dataclass(frozen=True)
-class Angles:
+class EmuAngles:
     """Three axis values (degrees, or degrees per second for speeds)."""
 
     yaw: float = 0.0
@@ -59,7 +59,7 @@ class Limits:
 
 
 @dataclass(frozen=True)
-class Stiffness:
+class EmuStiffness:
     """Motor stiffness 0..100 per axis."""
 
     pitch: int = 50
@@ -86,7 +86,7 @@ class FocusInfo:
 
 
 @dataclass(frozen=True)
-class GimbalState:
+class EmulatorState:
     """The whole model at one instant (``time``, on the emulator's clock).
 
     ``attitude`` is the camera's orientation, ``joint`` the motor angles, ``handle`` the
@@ -98,15 +98,15 @@ class GimbalState:
     """
 
     time: float
-    attitude: Angles
-    joint: Angles
-    handle: Angles
+    attitude: EmuAngles
+    joint: EmuAngles
+    handle: EmuAngles
     motion: str
-    target: Angles | None
-    velocity: Angles
+    target: EmuAngles | None
+    velocity: EmuAngles
     speed_control: bool
     limits: Limits
-    stiffness: Stiffness
+    stiffness: EmuStiffness
     push_enabled: bool
     motors_on: bool
     orientation: Orientation

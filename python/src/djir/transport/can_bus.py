@@ -12,6 +12,7 @@ never interleave on the wire, whichever thread sends.
 
 from __future__ import annotations
 
+import logging
 import threading
 import weakref
 from collections.abc import Callable
@@ -25,7 +26,9 @@ from ..protocol.packet import Packet
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID, FrameReceiver, segment
 from ..protocol.stream import StreamError
 
-__all__ = ["CanTransport", "TransportStats", "open_bus"]
+__all__ = ["CanTransport", "TransportStats", "open_bus", "shutdown_bus"]
+
+log = logging.getLogger("djir.transport")
 
 #: How long the reader blocks in ``bus.recv`` before checking whether it should stop; it
 #: bounds how long :meth:`CanTransport.close` takes.
@@ -57,6 +60,35 @@ def open_bus(interface: str, channel: object, bitrate: int | None = 1_000_000, *
         raise TransportError(interface, channel, f"cannot open the adapter: {type(exc).__name__}: {exc}") from exc
 
 
+def shutdown_bus(bus: can.BusABC, stats: TransportStats | None = None) -> None:
+    """Shut ``bus`` down exactly once and never raise: on an error path the first error is
+    the one to report, and a vanished adapter often fails to shut down too (python-can's
+    slcan writes its close command to the dead port, then never closes the port). A failure
+    is logged on ``djir.transport`` and counted in ``stats.close_errors``; the serial port
+    underneath an slcan bus is then closed directly, so no file descriptor leaks."""
+    if getattr(bus, "_is_shutdown", False) and not _serial_open(bus):
+        return
+    try:
+        bus.shutdown()
+    except Exception as exc:
+        if stats is not None:
+            stats.close_errors += 1
+        log.warning("shutting the CAN bus down failed (adapter gone?): %s: %s", type(exc).__name__, exc)
+        port = getattr(bus, "serialPortOrig", None)
+        if port is not None:
+            try:
+                port.close()
+            except Exception as exc2:  # pragma: no cover - pyserial's close only releases the fd
+                if stats is not None:
+                    stats.close_errors += 1
+                log.warning("closing the serial port failed: %s: %s", type(exc2).__name__, exc2)
+
+
+def _serial_open(bus: can.BusABC) -> bool:
+    port = getattr(bus, "serialPortOrig", None)
+    return bool(port is not None and getattr(port, "is_open", False))
+
+
 @dataclass
 class TransportStats:
     """Counters of one transport; they only ever grow."""
@@ -71,6 +103,8 @@ class TransportStats:
     stream_errors: int = 0
     #: Frames the python-can interface could not parse (e.g. a garbled slcan line).
     rx_errors: int = 0
+    #: Errors while shutting the bus down (logged, never raised over the first error).
+    close_errors: int = 0
 
     def as_dict(self) -> dict[str, int]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -154,7 +188,9 @@ class CanTransport:
         self._thread.start()
 
     def close(self) -> None:
-        """Stop the reader thread and, when owned, shut the bus down. Idempotent."""
+        """Stop the reader thread and, when owned, shut the bus down. Idempotent, and
+        never raises: a bus that fails to shut down (a vanished adapter) is logged and
+        counted in ``stats.close_errors`` (see :func:`shutdown_bus`)."""
         if self._closed:
             return
         self._closed = True
@@ -164,10 +200,7 @@ class CanTransport:
             thread.join(timeout=max(2.0, 10 * RECV_POLL_S))
         self._release_bus()
         if self.owns_bus:
-            try:
-                self.bus.shutdown()
-            except Exception:  # a vanished adapter may fail to shut down; nothing left to do
-                pass
+            shutdown_bus(self.bus, self.stats)
 
     def _release_bus(self) -> None:
         with _IN_USE_LOCK:

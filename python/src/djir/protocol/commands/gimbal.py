@@ -1,4 +1,4 @@
-"""CmdSet 0x0E: the gimbal command set (document section 2.3.4, PROTOCOL-NOTES).
+"""CmdSet 0x0E: the gimbal command set (document section 2.3.4, docs/protocol.md).
 
 One class per command, reply and push, in CmdID order. Each says its wire layout in its
 docstring; ``encode``/``decode`` are the whole codec.
