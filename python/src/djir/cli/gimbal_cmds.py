@@ -290,7 +290,7 @@ def _hold_checks(duration: float, rate: float) -> None:
         raise usage_error(f"invalid value for --rate: {rate:g} is out of range (allowed: 2..100 Hz)")
 
 
-async def _repeat(send: Callable[[], None], stop: Callable[[], None], duration: float, rate: float) -> int:
+async def _repeat(send: Callable[[], object], stop: Callable[[], object], duration: float, rate: float) -> int:
     """Send at ``rate`` for ``duration`` (external input must be repeated, like a held stick),
     then send the neutral position, also when cancelled."""
     sent = 0

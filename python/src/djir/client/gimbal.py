@@ -108,6 +108,7 @@ from .results import (
     Source,
     Stiffness,
     Version,
+    from_gimbal,
 )
 from .state import GimbalState
 from .streams import FocusStream, SpeedStream, _Stream
@@ -661,7 +662,15 @@ class Gimbal:
     async def get_limits(self) -> AngleLimits:
         """The angle limits (0E/04)."""
         r = await self._call(GetAngleLimits(), AngleLimitsReply, read=True)
-        limits = AngleLimits(r.pitch_max, r.pitch_min, r.yaw_max, r.yaw_min, r.roll_max, r.roll_min)
+        limits = from_gimbal(
+            AngleLimits,
+            pitch_max=r.pitch_max,
+            pitch_min=r.pitch_min,
+            yaw_max=r.yaw_max,
+            yaw_min=r.yaw_min,
+            roll_max=r.roll_max,
+            roll_min=r.roll_min,
+        )
         self.state.limits = Sample(limits, time.monotonic(), "poll")
         return limits
 
@@ -682,7 +691,7 @@ class Gimbal:
     async def get_stiffness(self) -> Stiffness:
         """Motor stiffness per axis (0E/06)."""
         r = await self._call(GetMotorStiffness(), MotorStiffnessReply, read=True)
-        s = Stiffness(pitch=r.pitch, roll=r.roll, yaw=r.yaw)
+        s = from_gimbal(Stiffness, pitch=r.pitch, roll=r.roll, yaw=r.yaw)
         self.state.stiffness = Sample(s, time.monotonic(), "poll")
         return s
 
@@ -863,7 +872,11 @@ class Gimbal:
         ``timeout`` seconds. Cancelling (or a timeout) sends auto-tune stop.
         """
         tt = AutoTuneType.coerce("tune_type", _upper(tune_type))
-        if isinstance(start_timeout, bool) or not isinstance(start_timeout, (int, float)) or not 0 < start_timeout <= 60:
+        if (
+            isinstance(start_timeout, bool)
+            or not isinstance(start_timeout, (int, float))
+            or not 0 < start_timeout <= 60
+        ):
             raise FieldRangeError("start_timeout", start_timeout, "0..60 seconds")
         sub = self.subscribe(AutoTuneStatus)
         try:

@@ -29,6 +29,22 @@ __all__ = [
 ]
 
 T = TypeVar("T")
+V = TypeVar("V")
+
+#: The largest angle limit the protocol carries (0E/03), degrees.
+LIMIT_MAX_DEG = 179
+#: The largest motor stiffness (0E/05).
+STIFFNESS_MAX = 100
+
+
+def from_gimbal(cls: type[V], **values: object) -> V:
+    """Build a result from values the gimbal reported, without re-validating them: a read
+    must show what the gimbal says, even outside what may be written back."""
+    obj = object.__new__(cls)
+    for name, value in values.items():
+        object.__setattr__(obj, name, value)
+    return obj
+
 
 #: Where a state value came from: a 0E/08 push, or a reply to a request (``poll``).
 Source = Literal["push", "poll"]
@@ -48,8 +64,10 @@ class AngleLimits:
     """Angle limits: magnitudes in whole degrees, as the gimbal stores them.
 
     v2.5 firmware accepts pitch_max 0..145, pitch_min 0..55, yaw 0..179, roll 0..30; the
-    protocol carries 0..179. ``AngleLimits`` validates the protocol range; the gimbal refuses
-    what its model cannot do (:class:`~djir.errors.GimbalRejectedError`).
+    protocol carries 0..179. ``AngleLimits(...)`` validates the protocol range on
+    construction (:class:`~djir.errors.FieldRangeError` naming the field); the gimbal refuses
+    what its model cannot do (:class:`~djir.errors.GimbalRejectedError`). Values read from
+    the gimbal are kept as it reports them.
     """
 
     pitch_max: int
@@ -61,12 +79,14 @@ class AngleLimits:
 
     def __post_init__(self) -> None:
         for name in ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min"):
-            object.__setattr__(self, name, check_int(name, getattr(self, name), 0, 255, " degrees"))
+            object.__setattr__(self, name, check_int(name, getattr(self, name), 0, LIMIT_MAX_DEG, " degrees"))
 
 
 @dataclass(frozen=True, slots=True)
 class Stiffness:
-    """Motor stiffness per axis, 0..100."""
+    """Motor stiffness per axis, 0..100, validated on construction
+    (:class:`~djir.errors.FieldRangeError`); values read from the gimbal are kept as it
+    reports them."""
 
     pitch: int
     roll: int
@@ -74,7 +94,7 @@ class Stiffness:
 
     def __post_init__(self) -> None:
         for name in ("pitch", "roll", "yaw"):
-            object.__setattr__(self, name, check_int(name, getattr(self, name), 0, 255))
+            object.__setattr__(self, name, check_int(name, getattr(self, name), 0, STIFFNESS_MAX))
 
 
 @dataclass(frozen=True, slots=True)

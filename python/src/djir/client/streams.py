@@ -22,8 +22,8 @@ from __future__ import annotations
 import asyncio
 import math
 import time
-from dataclasses import dataclass, fields
 from collections.abc import Awaitable
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Protocol
 
 from ..errors import ClientClosedError, DjirError, FieldRangeError, GimbalRejectedError

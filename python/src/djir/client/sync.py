@@ -402,7 +402,9 @@ class SyncGimbal:
         """Blocks until auto-tune ends; ``on_progress`` runs in the loop thread.
         Ctrl-C cancels it, which sends auto-tune stop."""
         return self._run(
-            self._g.auto_tune(tune_type=tune_type, on_progress=on_progress, timeout=timeout, start_timeout=start_timeout)
+            self._g.auto_tune(
+                tune_type=tune_type, on_progress=on_progress, timeout=timeout, start_timeout=start_timeout
+            )
         )
 
     def stop_auto_tune(self) -> bool:

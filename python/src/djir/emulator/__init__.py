@@ -49,7 +49,7 @@ from .emulator import FOCUS_WHEEL_ID, HEARTBEAT_ID, Emulator
 from .host import HostLink, HostTimeout
 from .model import GimbalModel, Rejected
 from .slcan import SlcanPtyBus
-from .state import EmuAngles, AutoTuneInfo, EmulatorStats, FocusInfo, EmulatorState, Limits, EmuStiffness
+from .state import AutoTuneInfo, EmuAngles, EmulatorState, EmulatorStats, EmuStiffness, FocusInfo, Limits
 
 __all__ = [
     "Emulator",

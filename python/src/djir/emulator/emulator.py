@@ -34,7 +34,7 @@ from ..protocol.stream import StreamError
 from .clock import Clock, RealClock, TimerHandle, VirtualClock
 from .config import EmulatorConfig, Faults
 from .model import GimbalModel, Rejected
-from .state import EmulatorStats, EmulatorState
+from .state import EmulatorState, EmulatorStats
 
 __all__ = ["Emulator", "HEARTBEAT_ID", "FOCUS_WHEEL_ID"]
 

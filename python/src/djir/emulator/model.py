@@ -20,7 +20,7 @@ from ..protocol.commands import gimbal as g
 from ..protocol.commands import user_params as up
 from ..protocol.commands._base import Command, Reply, ReturnCode, StatusReply
 from .config import EmulatorConfig
-from .state import EmuAngles, AutoTuneInfo, FocusInfo, EmulatorState, Limits, EmuStiffness
+from .state import AutoTuneInfo, EmuAngles, EmulatorState, EmuStiffness, FocusInfo, Limits
 
 __all__ = ["GimbalModel", "Rejected", "AXES", "V25_POSITION_RANGE", "V25_LIMIT_RANGE"]
 
