@@ -79,13 +79,13 @@ def test_bad_values_exit_2_and_send_nothing(djir: Any, pty_args: list[str], emul
         (["stiffness", "set", "--pitch", "101"], "--pitch", "0..100"),
         (["focus", "set", "4096"], "POSITION", "0..4095"),
         (["param", "get", "0x100"], "0x100", "0..255"),
-        (["param", "set", "parameter_table=3"], "--table", "0..2"),
+        (["param", "set", "parameter_table=3"], "parameter_table", "0..2"),
         (["follow", "drift"], "drift", "lock"),
         (["move"], "--yaw", "at least one"),
         (["joystick", "--yaw", "1.5"], "--yaw", "-1.0..1.0"),
         (["dial", "-2"], "VALUE", "-1.0..1.0"),
         (["announce", "1.2.3"], "VERSION", "AA.BB.CC.DD"),
-        (["speed", "--yaw", "5", "--rate", "500"], "--rate", "2..100 Hz"),
+        (["speed", "--yaw", "5", "--rate", "500"], "--rate", "8..200 Hz"),
     ]
     for args, option, allowed in cases:
         r = djir(*pty_args, *args)

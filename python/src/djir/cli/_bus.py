@@ -1,18 +1,22 @@
 """Opening the CAN bus for a command: the adapter (with errors that say how to fix it),
 the ``--sim`` emulator, and the ``-v`` frame log.
 
-Everything here is undone by the :class:`contextlib.ExitStack` of the command
-(``ctx.with_resource``), so the emulator, the bus and the adapter are closed on every path,
-Ctrl-C included.
+:func:`bus_session` stacks the layers (emulator, adapter, frame log) and undoes them in
+reverse order on every path, Ctrl-C and SIGTERM included. Each layer is closed exactly once
+and by itself (the frame log does not close the adapter under it), and a close that fails
+(python-can's slcan writes to a port that is gone) is logged on logger ``djir.cli`` and
+ignored: the error that ended the command is the one the user sees, never a second one
+raised while cleaning up.
 """
 
 from __future__ import annotations
 
 import contextlib
 import importlib
+import logging
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any, TextIO
 
 import can
@@ -22,7 +26,18 @@ from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
 from ._exit import AdapterError
 from ._settings import BusConfig, Settings
 
-__all__ = ["open_bus", "adapter_hint", "FrameLogBus", "sim_emulator", "bus_session"]
+__all__ = ["open_bus", "adapter_hint", "FrameLogBus", "sim_emulator", "bus_session", "close_quietly"]
+
+log = logging.getLogger("djir.cli")
+
+
+def close_quietly(what: str, close: Callable[[], object]) -> None:
+    """Call ``close()``; an exception is logged (debug) and dropped. For exit paths only:
+    a layer that fails to close must not replace the error that made the command end."""
+    try:
+        close()
+    except Exception as exc:
+        log.debug("closing %s failed (ignored): %s: %s", what, type(exc).__name__, exc)
 
 
 def adapter_hint(cfg: BusConfig) -> str:
@@ -112,8 +127,8 @@ class FrameLogBus(can.BusABC):  # type: ignore[misc]
         self.inner.set_filters(filters)
 
     def shutdown(self) -> None:
+        # Only this layer: the adapter under it is closed by its owner (bus_session), once.
         super().shutdown()
-        self.inner.shutdown()
 
 
 def _summary(obj: dict[str, Any]) -> str:
@@ -139,19 +154,15 @@ def sim_emulator(settings: Settings) -> Iterator[Any]:
     except ImportError as exc:  # pragma: no cover - the emulator ships with the package
         raise AdapterError(f"--sim needs djir.emulator, which is not available: {exc}") from None
     bus = can.Bus(interface="virtual", channel=settings.sim_channel)
-    emu = emulator_mod.Emulator(bus)
     try:
-        start = getattr(emu, "start", None)
-        if start is not None:
-            start()
-        yield emu
+        emu = emulator_mod.Emulator(bus)
+        emu.start()
+        try:
+            yield emu
+        finally:
+            close_quietly("the emulator", emu.stop)
     finally:
-        for name in ("stop", "close"):
-            fn = getattr(emu, name, None)
-            if fn is not None:
-                fn()
-                break
-        bus.shutdown()
+        close_quietly("the emulator's bus", bus.shutdown)
 
 
 @contextlib.contextmanager
@@ -163,7 +174,8 @@ def bus_session(settings: Settings, *, receive_own_messages: bool = False) -> It
         if settings.sim:
             stack.enter_context(sim_emulator(settings))
         bus = open_bus(cfg, receive_own_messages=receive_own_messages)
-        stack.callback(bus.shutdown)
+        stack.callback(close_quietly, f"the CAN adapter ({cfg.describe()})", bus.shutdown)
         if settings.verbose:
             bus = FrameLogBus(bus)
+            stack.callback(close_quietly, "the frame log", bus.shutdown)
         yield bus

@@ -20,6 +20,7 @@ __all__ = [
     "AdapterError",
     "NoReplyError",
     "GimbalRefusedError",
+    "Terminated",
     "usage_error",
     "range_error",
     "TIMEOUT_CAUSES",
@@ -38,6 +39,8 @@ class ExitCode(enum.IntEnum):
     TIMEOUT = 4
     #: Interrupted with Ctrl-C (after releasing whatever was under control).
     INTERRUPTED = 130
+    #: Stopped by SIGTERM (systemd, docker stop, timeout), after releasing the same way.
+    TERMINATED = 143
 
 
 class CliError(click.ClickException):
@@ -65,6 +68,15 @@ class NoReplyError(CliError):
 
 class GimbalRefusedError(CliError):
     exit_code = int(ExitCode.FAILED)
+
+
+class Terminated(CliError):
+    """SIGTERM ended the command (what it held was released first, as on Ctrl-C)."""
+
+    exit_code = int(ExitCode.TERMINATED)
+
+    def __init__(self, message: str = "terminated (SIGTERM)") -> None:
+        super().__init__(message)
 
 
 #: Printed after every timeout: what usually keeps a gimbal from answering.

@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 import click
 
 from ._exit import usage_error
+from ._limits import cli_range, timeout_range
 
 __all__ = [
     "Settings",
@@ -30,6 +31,8 @@ __all__ = [
     "ENV_CHANNEL",
     "ENV_BITRATE",
     "ENV_TIMEOUT",
+    "ENV_SLCAN_WAIT",
+    "slcan_wait",
 ]
 
 DEFAULT_BITRATE = 1_000_000
@@ -38,6 +41,9 @@ ENV_INTERFACE = "DJIR_INTERFACE"
 ENV_CHANNEL = "DJIR_CHANNEL"
 ENV_BITRATE = "DJIR_BITRATE"
 ENV_TIMEOUT = "DJIR_TIMEOUT"
+ENV_SLCAN_WAIT = "DJIR_SLCAN_WAIT"
+#: Interfaces python-can cannot open without a channel.
+NEEDS_CHANNEL = ("slcan", "socketcan")
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -50,6 +56,8 @@ class BusConfig:
     channel: str | None
     bitrate: int | None
     extra: dict[str, Any] = field(default_factory=dict)
+    #: slcan: seconds to wait after opening the port (None: :func:`slcan_wait` decides).
+    slcan_wait: float | None = None
 
     def kwargs(self) -> dict[str, Any]:
         out: dict[str, Any] = dict(self.extra)
@@ -58,10 +66,22 @@ class BusConfig:
             out["channel"] = self.channel
         if self.bitrate is not None and self.interface != "virtual":
             out["bitrate"] = self.bitrate
-        if self.interface == "slcan" and str(self.channel).startswith("/dev/pts/"):
-            # python-can waits 2 s after opening a serial port for boards that reset on open
-            # (Arduino-style); a pseudo-terminal (the emulator's, `djir sim --pty`) never does.
-            out.setdefault("sleep_after_open", 0.0)
+        if self.interface == "slcan":
+            # --slcan-wait / DJIR_SLCAN_WAIT, else python-can's config (sleep_after_open), else automatic.
+            configured = out.get("sleep_after_open")
+            if self.slcan_wait is not None:
+                out["sleep_after_open"] = self.slcan_wait
+            elif configured is not None:
+                try:
+                    out["sleep_after_open"] = float(configured)
+                except ValueError:
+                    raise usage_error(
+                        f"python-can configuration: sleep_after_open={configured!r} is not a number"
+                    ) from None
+            else:
+                wait = slcan_wait(self.channel)
+                if wait is not None:
+                    out["sleep_after_open"] = wait
         return out
 
     def describe(self) -> str:
@@ -79,6 +99,8 @@ class Settings:
     json: bool = False
     timeout: float = DEFAULT_TIMEOUT
     verbose: int = 0
+    #: ``--slcan-wait``: seconds to wait after opening an slcan port (None: automatic).
+    slcan_wait: float | None = None
     #: The virtual-bus channel of ``--sim`` (unique per process, so parallel runs never meet).
     sim_channel: str = field(default_factory=lambda: f"djir-sim-{os.getpid()}-{uuid.uuid4().hex[:8]}")
 
@@ -116,12 +138,32 @@ class Settings:
         channel = cfg.pop("channel", None)
         bitrate = cfg.pop("bitrate", None)
         extra = {k: v for k, v in cfg.items() if v is not None}
+        if channel is None and interface in NEEDS_CHANNEL:
+            example = "/dev/ttyACM0" if interface == "slcan" else "can0"
+            raise usage_error(
+                f"--interface {interface} needs --channel (or {ENV_CHANNEL}): "
+                f"the adapter's {'serial device' if interface == 'slcan' else 'network interface'}, "
+                f"e.g. --channel {example}"
+            )
         return BusConfig(
             interface,
             None if channel is None else str(channel),
             int(bitrate) if bitrate is not None else DEFAULT_BITRATE,
             extra,
+            slcan_wait=self.slcan_wait,
         )
+
+
+def slcan_wait(channel: str | None) -> float | None:
+    """The default wait after opening an slcan port: none for a pseudo-terminal (the
+    emulator's, ``djir sim --pty``, also through a ``--link`` symlink), else python-can's own
+    (2 s, for boards that reset when the port opens). None: python-can's default."""
+    if channel is None:
+        return None
+    path = channel.split("@", 1)[0]
+    if os.path.realpath(path).startswith("/dev/pts/"):
+        return 0.0
+    return None
 
 
 def _configured_interface() -> str | None:
@@ -210,9 +252,19 @@ def global_options(*, subcommand: bool) -> Callable[[F], F]:
                 help="Machine-readable output: JSON (one object per line for streams).",
             ),
             click.option(
+                "--slcan-wait",
+                type=cli_range(0.0, 10.0, "s", why="a serial adapter's start-up time"),
+                metavar="SECONDS",
+                envvar=env(ENV_SLCAN_WAIT),
+                expose_value=False,
+                callback=_setter("slcan_wait", subcommand=subcommand),
+                help="slcan: wait this long after opening the port, for boards that reset on open "
+                f"[default: 0 for pseudo-terminals, else python-can's 2 s; env {ENV_SLCAN_WAIT}]",
+            ),
+            click.option(
                 "--timeout",
                 "-t",
-                type=click.FloatRange(0.01, 60.0),
+                type=timeout_range(),
                 metavar="SECONDS",
                 envvar=env(ENV_TIMEOUT),
                 expose_value=False,

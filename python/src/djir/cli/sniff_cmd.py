@@ -21,7 +21,9 @@ from rich.markup import escape
 from ..decode import DecodeDriver, dumps
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
 from ._bus import bus_session
+from ._limits import cli_range
 from ._output import console, err_console
+from ._session import adapter_gone, sigterm_as_interrupt
 from ._settings import get_settings, global_options
 
 __all__ = ["sniff_cmd", "format_event"]
@@ -65,8 +67,18 @@ def _short(value: Any) -> str:
 
 
 @click.command("sniff")
-@click.option("--count", "-n", type=click.IntRange(1), help="Stop after this many packets.")
-@click.option("--duration", "-d", type=click.FloatRange(0.0, min_open=True), help="Stop after this many seconds.")
+@click.option(
+    "--count",
+    "-n",
+    type=cli_range(1, 2**31, why="how many packets", integer=True),
+    help="Stop after this many packets.",
+)
+@click.option(
+    "--duration",
+    "-d",
+    type=cli_range(0.0, 1e9, "s", why="how long to listen", min_open=True),
+    help="Stop after this many seconds.",
+)
 @click.option("--all", "show_all", is_flag=True, help="Also show frames on other IDs (no adapter filter).")
 @click.option("--stats", is_flag=True, help='End with a {"stats": ...} line of counters (as djir decode --stats).')
 @global_options(subcommand=True)
@@ -82,6 +94,7 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
     human = None if settings.json else console()
     packets = 0
     foreign = 0
+    unreadable = 0
     deadline = None if duration is None else time.monotonic() + duration
     t0: float | None = None
 
@@ -92,7 +105,8 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
         elif human is not None:
             human.print(format_event(obj, t))
 
-    with bus_session(settings) as bus:
+    cfg = settings.bus_config()
+    with sigterm_as_interrupt(), bus_session(settings) as bus:
         if not show_all:
             try:
                 bus.set_filters(OUR_FILTER)
@@ -105,7 +119,13 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
                 wait = 0.2 if deadline is None else min(0.2, deadline - time.monotonic())
                 if wait <= 0:
                     break
-                msg = bus.recv(wait)
+                try:
+                    msg = bus.recv(wait)
+                except (ValueError, IndexError):  # a garbled slcan line: lose the frame (counted), go on
+                    unreadable += 1
+                    continue
+                except (can.CanError, OSError) as exc:
+                    raise adapter_gone(cfg, exc) from None
                 if msg is None:
                     continue
                 if msg.is_error_frame or msg.is_remote_frame:
@@ -134,5 +154,7 @@ def sniff_cmd(count: int | None, duration: float | None, show_all: bool, stats: 
             out.write(dumps({"stats": totals}) + "\n")
         elif human is not None:
             human.print("stats: " + " ".join(f"{k}={v}" for k, v in totals.items()))
-    elif human is not None and foreign and not show_all:
+    if unreadable:
+        err_console().print(f"[dim]{unreadable} frames the adapter sent were unreadable (lost)[/]")
+    if not stats and human is not None and foreign and not show_all:
         err_console().print(f"[dim]{packets} packets, {foreign} frames on other IDs not shown (--all shows them)[/]")

@@ -19,9 +19,11 @@ from rich.live import Live
 from rich.table import Table
 from rich.text import Text
 
-from ._exit import usage_error
+from ._command import SILENT, Action, execute
+from ._exit import Terminated
+from ._limits import cli_range
 from ._output import console, dumps
-from ._session import jsonable, run
+from ._session import jsonable
 from ._settings import get_settings, global_options
 
 if TYPE_CHECKING:
@@ -64,17 +66,24 @@ def render(snap: dict[str, Any]) -> Group:
 
 @click.command("watch")
 @click.option(
-    "--rate", type=float, default=10.0, show_default=True, metavar="HZ", help="Angle polls per second (1..50)."
+    "--rate",
+    type=cli_range(1.0, 50.0, "Hz", why="how often to poll the angles"),
+    default=10.0,
+    show_default=True,
+    metavar="HZ",
+    help="Angle polls per second (1..50).",
 )
 @click.option(
-    "--duration", "-d", type=click.FloatRange(0.0, min_open=True), metavar="SECONDS", help="Stop after this long."
+    "--duration",
+    "-d",
+    type=cli_range(0.0, 1e9, "s", why="how long to watch", min_open=True),
+    metavar="SECONDS",
+    help="Stop after this long.",
 )
 @global_options(subcommand=True)
 def watch_cmd(rate: float, duration: float | None) -> None:
     """Live view of attitude, joint angles, limits and stiffness, refreshed in place."""
     settings = get_settings()
-    if not 1.0 <= rate <= 50.0:
-        raise usage_error(f"invalid value for --rate: {rate:g} is out of range (allowed: 1..50 Hz)")
 
     async def body(g: Gimbal) -> None:
         from ..errors import CommandTimeoutError, GimbalRejectedError, NotReadyError
@@ -120,7 +129,7 @@ def watch_cmd(rate: float, duration: float | None) -> None:
                 pass
 
     try:
-        run(settings, body)
-    except KeyboardInterrupt:
-        # Ctrl-C is how a watch normally ends.
+        execute(settings, Action(body, SILENT, json=lambda obj: None))
+    except (KeyboardInterrupt, Terminated):
+        # Ctrl-C (or SIGTERM) is how a watch normally ends; push was disabled on the way out.
         pass

@@ -110,7 +110,21 @@ from .state import GimbalState
 from .streams import FocusStream, SpeedStream
 from .subscriptions import Dispatcher, PushCallback, PushSubscription
 
-__all__ = ["Gimbal", "USER_PARAM_IDS", "DEFAULT_TIMEOUT", "DEFAULT_READ_RETRY"]
+__all__ = [
+    "Gimbal",
+    "USER_PARAM_IDS",
+    "DEFAULT_TIMEOUT",
+    "DEFAULT_READ_RETRY",
+    "MIN_TIMEOUT_S",
+    "MAX_TIMEOUT_S",
+    "MAX_DEFLECTION",
+    "JOYSTICK_FULL_SCALE",
+    "DIAL_FULL_SCALE",
+    "position_command",
+    "joystick_command",
+    "dial_command",
+    "param_id",
+]
 
 log = logging.getLogger("djir.client")
 
@@ -120,6 +134,14 @@ P = TypeVar("P", bound=Push)
 #: Seconds to wait for one reply. Real gimbals answer in about 5 ms; 300 ms leaves room for
 #: a loaded bus and a slow USB adapter without making a missing gimbal feel like a hang.
 DEFAULT_TIMEOUT = 0.3
+#: The reply timeouts a session accepts, seconds (the CLI's ``--timeout`` uses the same).
+MIN_TIMEOUT_S = 0.001
+MAX_TIMEOUT_S = 60.0
+#: Joystick and dial input (0E/0A) in the API's units: -1.0..+1.0 is full deflection, sent
+#: as ±JOYSTICK_FULL_SCALE (joystick) or ±DIAL_FULL_SCALE (dial) on the wire.
+MAX_DEFLECTION = 1.0
+JOYSTICK_FULL_SCALE = 15000
+DIAL_FULL_SCALE = 2048
 #: Reads are idempotent: by default they are sent up to 3 times before a timeout is raised.
 DEFAULT_READ_RETRY = RetryPolicy(attempts=3)
 
@@ -175,6 +197,7 @@ class Gimbal:
         self._started = False
         self._closed = False
         self._failed: TransportError | None = None
+        self._failure_waiters: set[asyncio.Future[TransportError]] = set()
         #: Latest attitude, joint angles, limits, stiffness, auto-tune progress.
         self.state = GimbalState()
         #: The answer to the version request made when starting (None if ``check=False``).
@@ -417,7 +440,28 @@ class Gimbal:
         self._transactions.fail_all(err)
         self._dispatcher.fail(err)
         for stream in tuple(self._streams):
-            stream._error = err
+            stream._fail(err)
+        for fut in tuple(self._failure_waiters):
+            if not fut.done():
+                fut.set_result(err)
+
+    @property
+    def failed(self) -> TransportError | None:
+        """The transport error that ended this session (adapter gone), if one did."""
+        return self._failed
+
+    async def wait_failed(self) -> TransportError:
+        """Return the transport error as soon as the session fails (adapter unplugged,
+        reader thread ended); waits forever on a healthy session. Long-running code races
+        its work against it to notice a dead adapter at once instead of at its next send."""
+        if self._failed is not None:
+            return self._failed
+        fut: asyncio.Future[TransportError] = asyncio.get_running_loop().create_future()
+        self._failure_waiters.add(fut)
+        try:
+            return await fut
+        finally:
+            self._failure_waiters.discard(fut)
 
     # -- raw access ---------------------------------------------------------------------------
 
@@ -470,18 +514,7 @@ class Gimbal:
         ``duration`` too. v2.5 firmware limits roll to ±30° and pitch to -56..+146° and
         refuses beyond (:class:`GimbalRejectedError`).
         """
-        if yaw is None and roll is None and pitch is None:
-            raise FieldRangeError("axes", None, "at least one of yaw, roll, pitch")
-        cmd = PositionControl(
-            yaw=0.0 if yaw is None else yaw,
-            roll=0.0 if roll is None else roll,
-            pitch=0.0 if pitch is None else pitch,
-            absolute=not relative,
-            ignore_yaw=yaw is None,
-            ignore_roll=roll is None,
-            ignore_pitch=pitch is None,
-            time_for_action=duration,
-        )
+        cmd = position_command(yaw, roll, pitch, duration=duration, relative=relative)
         await self._status(cmd)
         if wait:
             await asyncio.sleep(cmd.time_for_action)
@@ -801,18 +834,11 @@ class Gimbal:
     def joystick(self, pitch: float = 0.0, roll: float = 0.0, yaw: float = 0.0) -> None:
         """Joystick deflection per axis, -1.0..+1.0 (0E/0A type 1, ±15000 on the wire; no
         reply). Like a physical stick, it must be sent repeatedly to keep moving."""
-        self.send(
-            JoystickControl(
-                ControllerType.JOYSTICK,
-                _deflection("pitch", pitch, 15000),
-                _deflection("roll", roll, 15000),
-                _deflection("yaw", yaw, 15000),
-            )
-        )
+        self.send(joystick_command(pitch, roll, yaw))
 
     def dial(self, value: float) -> None:
         """Dial input -1.0..+1.0 (0E/0A type 2, ±2048 on the wire; no reply)."""
-        self.send(DialControl(ControllerType.DIAL, _deflection("value", value, 2048)))
+        self.send(dial_command(value))
 
 
 class _Connecting:
@@ -837,8 +863,12 @@ class _Connecting:
 
 
 def _check_timeout(timeout: object) -> float:
-    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0.001 <= timeout <= 60:
-        raise FieldRangeError("timeout", timeout, "0.001..60 seconds")
+    if (
+        isinstance(timeout, bool)
+        or not isinstance(timeout, (int, float))
+        or not MIN_TIMEOUT_S <= timeout <= MAX_TIMEOUT_S
+    ):
+        raise FieldRangeError("timeout", timeout, f"{MIN_TIMEOUT_S:g}..{MAX_TIMEOUT_S:g} seconds")
     return float(timeout)
 
 
@@ -848,6 +878,55 @@ def _push_kind(kind: type[Any] | None) -> type[Push]:
     if not (isinstance(kind, type) and issubclass(kind, Push)):
         raise FieldRangeError("kind", kind, "ParameterPush, AutoTuneStatus or None")
     return kind
+
+
+# -- builders: arguments in real units -> the command sent. The methods above and the CLI
+# (which builds first to check its arguments before opening the adapter, and to echo what
+# is sent) use the same ones.
+
+
+def position_command(
+    yaw: float | None = None,
+    roll: float | None = None,
+    pitch: float | None = None,
+    *,
+    duration: float = 1.0,
+    relative: bool = False,
+) -> PositionControl:
+    """The 0E/00 command :meth:`Gimbal.move_to` sends (axes left None are ignored). Its
+    ``time_for_action`` is what goes on the wire: ``duration`` rounded to 0.1 s."""
+    if yaw is None and roll is None and pitch is None:
+        raise FieldRangeError("axes", None, "at least one of yaw, roll, pitch")
+    return PositionControl(
+        yaw=0.0 if yaw is None else yaw,
+        roll=0.0 if roll is None else roll,
+        pitch=0.0 if pitch is None else pitch,
+        absolute=not relative,
+        ignore_yaw=yaw is None,
+        ignore_roll=roll is None,
+        ignore_pitch=pitch is None,
+        time_for_action=duration,
+    )
+
+
+def joystick_command(pitch: float = 0.0, roll: float = 0.0, yaw: float = 0.0) -> JoystickControl:
+    """The 0E/0A joystick command for deflections -1.0..+1.0 (:meth:`Gimbal.joystick`)."""
+    return JoystickControl(
+        ControllerType.JOYSTICK,
+        _deflection("pitch", pitch, JOYSTICK_FULL_SCALE),
+        _deflection("roll", roll, JOYSTICK_FULL_SCALE),
+        _deflection("yaw", yaw, JOYSTICK_FULL_SCALE),
+    )
+
+
+def dial_command(value: float) -> DialControl:
+    """The 0E/0A dial command for a deflection -1.0..+1.0 (:meth:`Gimbal.dial`)."""
+    return DialControl(ControllerType.DIAL, _deflection("value", value, DIAL_FULL_SCALE))
+
+
+def param_id(param: str | int) -> int:
+    """A user-parameter name (:data:`USER_PARAM_IDS`) or raw ID 0..255 as its ID."""
+    return _param_id(param)
 
 
 def _param_id(param: str | int) -> int:
@@ -867,8 +946,8 @@ def _upper(value: object) -> object:
 
 
 def _deflection(field: str, value: object, full_scale: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not -1.0 <= value <= 1.0:
-        raise FieldRangeError(field, value, "-1.0..+1.0 (full deflection)")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not -MAX_DEFLECTION <= value <= MAX_DEFLECTION:
+        raise FieldRangeError(field, value, f"-{MAX_DEFLECTION:.1f}..+{MAX_DEFLECTION:.1f} (full deflection)")
     return round(value * full_scale)
 
 

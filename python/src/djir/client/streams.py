@@ -80,6 +80,8 @@ class _Stream:
         self._started = False
         self._error: BaseException | None = None
         self._closed = False
+        #: Futures of callers in :meth:`wait`, resolved when the stream fails or stops.
+        self._waiters: set[asyncio.Future[None]] = set()
 
     @property
     def running(self) -> bool:
@@ -89,6 +91,39 @@ class _Stream:
     def error(self) -> BaseException | None:
         """Why the stream stopped on its own (transport failure), if it did."""
         return self._error
+
+    def _fail(self, exc: BaseException) -> None:
+        """The stream stops on its own: keep the first error and wake :meth:`wait`."""
+        if self._error is None:
+            self._error = exc
+        self._wake()
+
+    def _wake(self) -> None:
+        for fut in tuple(self._waiters):
+            if not fut.done():
+                fut.set_result(None)
+
+    async def wait(self, timeout: float | None = None) -> None:
+        """Hold the stream for ``timeout`` seconds (until it stops when None), returning
+        early when it is stopped, and raising its error as soon as it fails (adapter gone,
+        send refused) instead of sleeping on: ``await stream.wait(10)`` in place of
+        ``await asyncio.sleep(10)``."""
+        if self._error is not None:
+            raise fresh(self._error)
+        if self._closed:
+            return
+        loop = asyncio.get_running_loop()
+        fut: asyncio.Future[None] = loop.create_future()
+        self._waiters.add(fut)
+        timer = None if timeout is None else loop.call_later(max(0.0, timeout), _resolve, fut)
+        try:
+            await fut
+        finally:
+            if timer is not None:
+                timer.cancel()
+            self._waiters.discard(fut)
+        if self._error is not None:
+            raise fresh(self._error)
 
     def _check(self) -> None:
         if self._error is not None:
@@ -123,7 +158,7 @@ class _Stream:
         try:
             self._tick()
         except Exception as exc:  # a bug: stop (the gimbal's fail-safe takes over), keep the error
-            self._error = exc
+            self._fail(exc)
         if self._error is not None:
             self._handle = None
             return
@@ -144,6 +179,7 @@ class _Stream:
         if handle is not None:
             handle.cancel()
         self._gimbal._streams.discard(self)  # type: ignore[arg-type]
+        self._wake()
 
     async def stop(self) -> None:
         raise NotImplementedError
@@ -157,6 +193,11 @@ class _Stream:
             if exc is None:
                 raise
             # The block's own exception matters more; the release failure is secondary.
+
+
+def _resolve(fut: asyncio.Future[None]) -> None:
+    if not fut.done():
+        fut.set_result(None)
 
 
 class SpeedStream(_Stream):
@@ -188,7 +229,7 @@ class SpeedStream(_Stream):
         try:
             fut = self._gimbal._transactions.start(self._cmd, self._gimbal.timeout)
         except DjirError as exc:
-            self._error = exc
+            self._fail(exc)
             return
         self.stats.sent += 1
         fut.add_done_callback(self._on_ack)
@@ -271,7 +312,7 @@ class FocusStream(_Stream):
         try:
             self._gimbal._transactions.send_no_reply(cmd)
         except DjirError as exc:
-            self._error = exc
+            self._fail(exc)
             return
         self.stats.sent += 1
 

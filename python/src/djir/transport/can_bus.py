@@ -12,6 +12,7 @@ never interleave on the wire, whichever thread sends.
 
 from __future__ import annotations
 
+import os
 import threading
 import weakref
 from collections.abc import Callable
@@ -47,9 +48,10 @@ def open_bus(interface: str, channel: object, bitrate: int | None = 1_000_000, *
         raise FieldRangeError("interface", interface, "a python-can interface name, e.g. 'socketcan', 'slcan'")
     if bitrate is not None and interface != "virtual":
         kwargs["bitrate"] = bitrate
-    if interface == "slcan" and str(channel).startswith("/dev/pts/"):
+    if interface == "slcan" and os.path.realpath(str(channel).split("@", 1)[0]).startswith("/dev/pts/"):
         # python-can waits 2 s after opening a serial port, for boards that reset on open
-        # (Arduino-style); a pseudo-terminal (the emulator's, ``djir sim --pty``) never does.
+        # (Arduino-style); a pseudo-terminal (the emulator's, ``djir sim --pty``, also behind
+        # a ``--link`` symlink) never does. Pass ``sleep_after_open`` to choose yourself.
         kwargs.setdefault("sleep_after_open", 0.0)
     try:
         return can.Bus(interface=interface, channel=channel, **kwargs)  # type: ignore[arg-type]
