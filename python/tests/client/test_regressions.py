@@ -457,3 +457,22 @@ def test_distinct_things_have_distinct_public_names() -> None:
     assert not clashes
     assert "DEFAULT_TIMEOUT" not in client.__all__  # DEFAULT_REPLY_TIMEOUT says what it is
     logging.getLogger(__name__).debug("public names checked: %d", len(seen))
+
+
+def test_the_cli_reads_the_legacy_angle_order_setting(sim_factory: Callable[..., SimProcess]) -> None:
+    """``--legacy-angle-order`` (and ``DJIR_LEGACY_ANGLE_ORDER``) reach the client."""
+    import json
+    import os
+
+    sim = sim_factory("-q", "--layout", "legacy", "--legacy-angle-order", "yaw_pitch_roll", "--handle", "0,5,-20")
+    djir = [sys.executable, "-m", "djir.cli.main", "-i", "slcan", "-c", sim.path, "--json"]
+
+    def joint(*args: str, env: dict[str, str] | None = None) -> tuple[float, float]:
+        r = subprocess.run([*djir, *args, "angles"], capture_output=True, text=True, timeout=30, env=env, check=False)
+        assert r.returncode == 0, r.stderr
+        j = json.loads(r.stdout)["joint"]
+        return (j["roll"], j["pitch"])
+
+    assert joint() == (20.0, -5.0)  # the symptom: roll and pitch swapped
+    assert joint("--legacy-angle-order", "yaw_pitch_roll") == (-5.0, 20.0)
+    assert joint(env={**os.environ, "DJIR_LEGACY_ANGLE_ORDER": "yaw_pitch_roll"}) == (-5.0, 20.0)

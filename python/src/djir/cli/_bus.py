@@ -22,11 +22,13 @@ from typing import Any, TextIO
 import can
 
 from ..decode import DecodeDriver
+from ..errors import FieldRangeError, TransportError
 from ..protocol.segmentation import GIMBAL_TX_ID, HOST_TX_ID
+from ..transport import open_bus
 from ._exit import AdapterError
 from ._settings import BusConfig, Settings
 
-__all__ = ["open_bus", "adapter_hint", "FrameLogBus", "sim_emulator", "bus_session", "close_quietly"]
+__all__ = ["open_adapter", "adapter_hint", "FrameLogBus", "sim_emulator", "bus_session", "close_quietly"]
 
 log = logging.getLogger("djir.cli")
 
@@ -74,18 +76,21 @@ def adapter_hint(cfg: BusConfig) -> str:
     return "hint: see python-can's documentation of this interface for its channel names and drivers"
 
 
-def open_bus(cfg: BusConfig, *, receive_own_messages: bool = False) -> can.BusABC:
-    """Open the adapter or raise :class:`AdapterError` (exit 3) naming interface and channel."""
+def open_adapter(cfg: BusConfig, *, receive_own_messages: bool = False) -> can.BusABC:
+    """Open the adapter with :func:`djir.transport.open_bus` (the one function that opens
+    python-can buses) or raise :class:`AdapterError` (exit 3) naming interface and channel,
+    with a hint for this kind of adapter."""
     kwargs = cfg.kwargs()
     if receive_own_messages:
         kwargs["receive_own_messages"] = True
+    interface = kwargs.pop("interface")
+    channel = kwargs.pop("channel", None)
+    bitrate = kwargs.pop("bitrate", None)
     try:
-        return can.Bus(**kwargs)
-    except (can.CanError, OSError, ValueError, ImportError, TypeError, AttributeError) as exc:
-        detail = str(exc) or type(exc).__name__
-        raise AdapterError(f"cannot open the CAN adapter ({cfg.describe()}): {detail}\n{adapter_hint(cfg)}") from None
-    except Exception as exc:  # serial.SerialException and other driver-specific errors
-        detail = str(exc) or type(exc).__name__
+        return open_bus(interface, channel, bitrate, **kwargs)
+    except (TransportError, FieldRangeError) as exc:
+        cause = exc.__cause__ if exc.__cause__ is not None else exc
+        detail = str(cause) or type(cause).__name__
         raise AdapterError(f"cannot open the CAN adapter ({cfg.describe()}): {detail}\n{adapter_hint(cfg)}") from None
 
 
@@ -173,7 +178,7 @@ def bus_session(settings: Settings, *, receive_own_messages: bool = False) -> It
     with contextlib.ExitStack() as stack:
         if settings.sim:
             stack.enter_context(sim_emulator(settings))
-        bus = open_bus(cfg, receive_own_messages=receive_own_messages)
+        bus = open_adapter(cfg, receive_own_messages=receive_own_messages)
         stack.callback(close_quietly, f"the CAN adapter ({cfg.describe()})", bus.shutdown)
         if settings.verbose:
             bus = FrameLogBus(bus)

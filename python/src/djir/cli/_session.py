@@ -143,7 +143,13 @@ def run(settings: Settings, body: Callable[[Gimbal], Awaitable[T]], *, check: bo
             pass
         try:
             with bus_session(settings) as bus:
-                g = Gimbal(bus, timeout=settings.timeout, interface=cfg.interface, channel=cfg.channel)
+                g = Gimbal(
+                    bus,
+                    timeout=settings.timeout,
+                    interface=cfg.interface,
+                    channel=cfg.channel,
+                    legacy_angle_order=settings.legacy_angle_order,
+                )
                 try:
                     await g.start(check=check)
                     return await until_failed(g, body(g))

@@ -17,6 +17,7 @@ from typing import Any, TypeVar
 
 import click
 
+from ..angle_order import LegacyAngleOrder
 from ._exit import usage_error
 from ._limits import cli_range, timeout_range
 
@@ -32,6 +33,7 @@ __all__ = [
     "ENV_BITRATE",
     "ENV_TIMEOUT",
     "ENV_SLCAN_WAIT",
+    "ENV_LEGACY_ANGLE_ORDER",
     "slcan_wait",
 ]
 
@@ -42,6 +44,7 @@ ENV_CHANNEL = "DJIR_CHANNEL"
 ENV_BITRATE = "DJIR_BITRATE"
 ENV_TIMEOUT = "DJIR_TIMEOUT"
 ENV_SLCAN_WAIT = "DJIR_SLCAN_WAIT"
+ENV_LEGACY_ANGLE_ORDER = "DJIR_LEGACY_ANGLE_ORDER"
 #: Interfaces python-can cannot open without a channel.
 NEEDS_CHANNEL = ("slcan", "socketcan")
 
@@ -101,6 +104,9 @@ class Settings:
     verbose: int = 0
     #: ``--slcan-wait``: seconds to wait after opening an slcan port (None: automatic).
     slcan_wait: float | None = None
+    #: ``--legacy-angle-order``: how legacy-layout 0E/02 replies are read (client option
+    #: ``Gimbal(legacy_angle_order=...)``; the document's order by default).
+    legacy_angle_order: str = LegacyAngleOrder.YAW_ROLL_PITCH.value
     #: The virtual-bus channel of ``--sim`` (unique per process, so parallel runs never meet).
     sim_channel: str = field(default_factory=lambda: f"djir-sim-{os.getpid()}-{uuid.uuid4().hex[:8]}")
 
@@ -270,6 +276,15 @@ def global_options(*, subcommand: bool) -> Callable[[F], F]:
                 expose_value=False,
                 callback=_setter("timeout", subcommand=subcommand),
                 help=f"How long to wait for each reply [default: {DEFAULT_TIMEOUT}; env {ENV_TIMEOUT}]",
+            ),
+            click.option(
+                "--legacy-angle-order",
+                type=click.Choice([o.value for o in LegacyAngleOrder]),
+                envvar=env(ENV_LEGACY_ANGLE_ORDER),
+                expose_value=False,
+                callback=_setter("legacy_angle_order", subcommand=subcommand),
+                help="Axis order of legacy-layout 0E/02 angle replies; yaw_pitch_roll if roll and pitch "
+                f"look swapped on old firmware [default: yaw_roll_pitch, the document's; env {ENV_LEGACY_ANGLE_ORDER}]",
             ),
             click.option(
                 "--verbose",

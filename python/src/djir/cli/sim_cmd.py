@@ -26,7 +26,7 @@ from ..angle_order import LegacyAngleOrder
 from ..emulator import Emulator, EmulatorConfig, Faults, SlcanPtyBus
 from ..errors import FieldRangeError
 from ..protocol.message import ReplyLayout
-from ._bus import open_bus
+from ._bus import open_adapter
 from ._exit import AdapterError, UsageFailure
 from ._settings import BusConfig, Settings
 
@@ -257,7 +257,7 @@ def _run(
         bus = pty_bus
     else:
         assert interface is not None
-        bus = open_bus(BusConfig(interface=interface, channel=channel, bitrate=bitrate or 1_000_000))
+        bus = open_adapter(BusConfig(interface=interface, channel=channel, bitrate=bitrate or 1_000_000))
         where = f"{interface} channel {channel}"
 
     emu = Emulator(bus, config, own_bus=True)
