@@ -44,6 +44,22 @@ async def test_session_on_my_bus(channel: str, capsys: pytest.CaptureFixture[str
     assert "01.04.08.00 ReplyLayout.LATEST" in capsys.readouterr().out
 
 
+async def pan_for(g: Gimbal, seconds: float) -> bool:
+    async with g.speed_stream(rate_hz=20) as stream:
+        stream.set(yaw=15.0)
+        # Instead of asyncio.sleep(seconds): returns False after `seconds` with the stream
+        # still running, and raises TransportError within one period if the adapter dies.
+        ended = await stream.wait_failed(seconds)
+    return ended  # leaving the block sent zero speed and the release
+
+
+async def test_pan_for(channel: str) -> None:
+    with virtual_emulator(channel) as emu:
+        async with Gimbal.connect("virtual", channel, timeout=2.0) as g:
+            assert await pan_for(g, 0.2) is False
+        assert not emu.state.speed_control and emu.state.joint.yaw > 1.0
+
+
 async def tuned_session(interface: str, channel: str) -> Sample[AngleLimits]:
     g = await Gimbal.connect(
         interface,
@@ -99,7 +115,7 @@ async def watch_pushes(g: Gimbal) -> ParameterPush:
     def log_push(push: ParameterPush) -> None:  # a plain function: called inline
         print("attitude", push.yaw, push.roll, push.pitch)
 
-    async def store(push: ParameterPush) -> None:  # a coroutine function: a task per push
+    async def store(push: ParameterPush) -> None:  # a coroutine function: one task, in order
         await asyncio.sleep(0)
 
     unsubscribe = g.on_push(log_push, ParameterPush)
