@@ -476,3 +476,16 @@ def test_the_cli_reads_the_legacy_angle_order_setting(sim_factory: Callable[...,
     assert joint() == (20.0, -5.0)  # the symptom: roll and pitch swapped
     assert joint("--legacy-angle-order", "yaw_pitch_roll") == (-5.0, 20.0)
     assert joint(env={**os.environ, "DJIR_LEGACY_ANGLE_ORDER": "yaw_pitch_roll"}) == (-5.0, 20.0)
+
+
+async def test_a_vanished_adapter_ends_a_focus_stream_at_once(sim: SimProcess) -> None:
+    with pytest.raises(TransportError):
+        async with Gimbal.connect("slcan", sim.path, timeout=SLACK) as g:
+            async with g.focus_stream(rate_hz=50, position=100) as f:
+                assert await f.wait_failed(0.1) is False
+                sim.proc.kill()
+                killed = time.monotonic()
+                with pytest.raises(TransportError):
+                    await f.wait_failed()
+                assert time.monotonic() - killed < 1.0
+                assert f.error is not None and not f.running

@@ -125,7 +125,7 @@ class SyncGimbal:
 
             self._g = self._lt.run(make())
         except BaseException:
-            self._lt.stop()
+            _stop_quietly(self._lt)
             raise
         self._closed = False
 
@@ -168,7 +168,7 @@ class SyncGimbal:
                 )
             )
         except BaseException:
-            self._lt.stop()
+            _stop_quietly(self._lt)
             raise
         self._closed = False
         return self
@@ -183,10 +183,7 @@ class SyncGimbal:
         try:
             self._lt.run(self._g.close())
         finally:
-            try:
-                self._lt.stop()
-            except Exception as exc:  # never replace the close's own error (or the caller's)
-                _log.warning("stopping the djir loop thread failed: %s", exc)
+            _stop_quietly(self._lt)
 
     def __enter__(self) -> SyncGimbal:
         return self
@@ -283,6 +280,7 @@ class SyncGimbal:
         return self._run(self._g.request(cmd, retry=retry, timeout=timeout))
 
     def send(self, cmd: Command) -> None:
+        """Blocking: returns None once the command is on the bus (nothing to await here)."""
         self._call(lambda: self._g.send(cmd))
 
     # -- motion ---------------------------------------------------------------------------------
@@ -374,6 +372,7 @@ class SyncGimbal:
         return self._run(self._g.get_version(device_id))
 
     def announce_version(self, version: str | int, device_id: int = DEVICE_ID_SDK) -> None:
+        """Blocking: returns None once the command is on the bus (nothing to await here)."""
         self._call(lambda: self._g.announce_version(version, device_id))
 
     def get_user_params(self, *params: str | int) -> dict[int, UserParam]:
@@ -446,6 +445,7 @@ class SyncGimbal:
         return self._run(self._g.get_camera_status())
 
     def set_focus_position(self, position: int) -> None:
+        """Blocking: returns None once the command is on the bus (nothing to await here)."""
         self._call(lambda: self._g.set_focus_position(position))
 
     def focus_stream(self, rate_hz: float = 50.0, position: int | None = None) -> SyncFocusStream:
@@ -458,9 +458,11 @@ class SyncGimbal:
         return self._run(self._g.get_focus_position())
 
     def joystick(self, pitch: float = 0.0, roll: float = 0.0, yaw: float = 0.0) -> None:
+        """Blocking: returns None once the command is on the bus (nothing to await here)."""
         self._call(lambda: self._g.joystick(pitch, roll, yaw))
 
     def dial(self, value: float) -> None:
+        """Blocking: returns None once the command is on the bus (nothing to await here)."""
         self._call(lambda: self._g.dial(value))
 
 
@@ -603,7 +605,17 @@ class SyncSubscription(Generic[P]):
 _log = logging.getLogger("djir.client")
 
 #: What blocking means, for SyncGimbal methods that have no note of their own.
-_DEFAULT_NOTE = "Blocking: runs the coroutine on the SyncGimbal's loop thread and waits for its result."
+_COROUTINE_NOTE = "Blocking: runs the coroutine on the SyncGimbal's loop thread and waits for its result."
+_PLAIN_NOTE = "Blocking: runs on the SyncGimbal's loop thread (where the Gimbal lives) and returns its result."
+
+
+def _stop_quietly(lt: _LoopThread) -> None:
+    """End the loop thread on an exit path: a failure is logged, never raised over the
+    error (or the close) that is on its way out."""
+    try:
+        lt.stop()
+    except Exception as exc:
+        _log.warning("stopping the djir loop thread failed: %s: %s", type(exc).__name__, exc)
 
 
 def _adopt_docs() -> None:
@@ -622,7 +634,8 @@ def _adopt_docs() -> None:
         if not base:
             continue
         own = inspect.cleandoc(target.__doc__ or "")
-        note = own if own else ("" if isinstance(member, property) else _DEFAULT_NOTE)
+        default = _COROUTINE_NOTE if inspect.iscoroutinefunction(source) else _PLAIN_NOTE
+        note = own if own else ("" if isinstance(member, property) else default)
         doc = base + ("\n\n" + note if note else "")
         if isinstance(member, property):
             setattr(SyncGimbal, name, property(member.fget, member.fset, member.fdel, doc))
