@@ -296,7 +296,8 @@ class Gimbal:
         self.other_packets = 0
         #: Packets whose handling raised (a bug: logged on logger ``djir.client``).
         self.receive_errors = 0
-        #: Streams that could not be released while closing a healthy session (logged).
+        #: Streams that could not be released while closing (logged; the gimbal's fail-safe
+        #: then stops the motion).
         self.close_errors = 0
 
     # -- construction and life cycle -----------------------------------------------------------
@@ -427,10 +428,11 @@ class Gimbal:
                 try:
                     await stream.stop()
                 except DjirError as exc:
-                    # The bus may be gone; the gimbal's fail-safe takes over.
-                    if self._failed is None:
-                        self.close_errors += 1
-                        log.warning("closing: %s could not release: %s", type(stream).__name__, exc)
+                    # The bus may be gone; the gimbal's fail-safe takes over. Counted, and
+                    # logged (quietly when the session already failed: that error is known).
+                    self.close_errors += 1
+                    level = logging.DEBUG if self._failed is not None else logging.WARNING
+                    log.log(level, "closing: %s could not release: %s", type(stream).__name__, exc)
             if self._background:  # releases whose callers were cancelled
                 await asyncio.gather(*self._background, return_exceptions=True)
         finally:
