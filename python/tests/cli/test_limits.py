@@ -124,9 +124,9 @@ def test_out_of_range_values_exit_2_before_the_adapter_is_opened() -> None:
         if p.opts[0] in GLOBAL and path != "angles":
             continue
         if isinstance(p.type, ApiRange):
-            lo, hi = p.type.lo, p.type.hi
+            hi = p.type.hi
         elif label in CODEC_OPTIONS:
-            lo, hi = _codec_bounds(*CODEC_OPTIONS[label])
+            _lo, hi = _codec_bounds(*CODEC_OPTIONS[label])
         else:
             continue
         integer = isinstance(p.type, click.types.IntParamType) or getattr(p.type, "integer", False)

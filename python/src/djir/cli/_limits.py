@@ -25,7 +25,7 @@ import click
 __all__ = ["ApiRange", "cli_range", "stream_rate", "CODEC_OPTIONS"]
 
 
-class ApiRange(click.ParamType):
+class ApiRange(click.ParamType):  # type: ignore[type-arg]
     """A finite number in ``lo..hi`` (``lo`` excluded with ``min_open``).
 
     ``source`` names the API constants the bounds come from (``"module:LO,HI"``, or a

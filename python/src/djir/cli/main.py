@@ -40,7 +40,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "follow": ("mode_cmds:follow_cmd", "Follow mode (0E/0E): lock, yaw_follow or sport."),
     "frame": (
         "frame_cmd:frame_group",
-        "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",
+        "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",  # noqa: E501
     ),
     "info": (
         "info_cmds:info_cmd",
