@@ -3,14 +3,8 @@
 Not affiliated with or endorsed by DJI.
 """
 
-from .client import (
-    AngleLimits,
-    Angles,
-    Gimbal,
-    RetryPolicy,
-    Stiffness,
-    SyncGimbal,
-)
+from typing import TYPE_CHECKING, Any
+
 from .errors import (
     AutoTuneFailedError,
     ClientClosedError,
@@ -29,6 +23,23 @@ from .errors import (
 )
 
 __version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from .client import AngleLimits, Angles, Gimbal, RetryPolicy, Stiffness, SyncGimbal
+
+#: Imported on first use (``djir.Gimbal``), so ``import djir.protocol`` and ``djir --help``
+#: do not pay for python-can, asyncio and the client.
+_CLIENT = ("AngleLimits", "Angles", "Gimbal", "RetryPolicy", "Stiffness", "SyncGimbal")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _CLIENT:
+        from . import client
+
+        value = getattr(client, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'djir' has no attribute {name!r}")
 
 __all__ = [
     "__version__",
