@@ -50,7 +50,8 @@ def main() -> int:
         help_cpu.append(c)
     over_wall = (min(help_wall) - min(base_wall)) * 1000
     over_cpu = (min(help_cpu) - min(base_cpu)) * 1000
-    print(f"python -c pass: fastest {min(base_wall) * 1000:.1f} ms wall, {min(base_cpu) * 1000:.1f} ms CPU ({RUNS} runs)")
+    print(f"python -c pass: fastest {min(base_wall) * 1000:.1f} ms wall, {min(base_cpu) * 1000:.1f} ms CPU")
+    print(f"({RUNS} runs of each, alternating)")
     print(f"djir --help:    fastest {min(help_wall) * 1000:.1f} ms wall, {min(help_cpu) * 1000:.1f} ms CPU")
     print(f"djir --help costs {over_wall:.1f} ms wall, {over_cpu:.1f} ms CPU above a bare interpreter")
     probe = (
