@@ -41,6 +41,7 @@ def __getattr__(name: str) -> Any:
         return value
     raise AttributeError(f"module 'djir' has no attribute {name!r}")
 
+
 __all__ = [
     "__version__",
     "DjirError",

@@ -49,7 +49,7 @@ def focus_set(settings: Settings, position: int, hold: float) -> Action:
     async def body(g: Gimbal) -> dict[str, Any]:
         if hold > 0:
             async with g.focus_stream(position=position) as stream:
-                await stream.wait(hold)  # raises at once if the stream fails
+                await stream.wait_failed(hold)  # raises at once if the stream fails
         else:
             g.set_focus_position(position)
             await asyncio.sleep(0.05)  # let the frames leave before the bus closes

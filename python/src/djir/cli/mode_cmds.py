@@ -38,7 +38,7 @@ def orientation_cmd(settings: Settings, mode: str) -> Action:
     return Action(body, lambda obj: f"orientation: {mode}")
 
 
-def _simple(name: str, help_text: str, action: Callable[[Gimbal], Awaitable[None]], done: str) -> click.Command:
+def _simple(name: str, help_text: str, action: Callable[[Gimbal], Awaitable[object]], done: str) -> click.Command:
     @gimbal_command(name, help=help_text)
     def cmd(settings: Settings) -> Action:
         async def body(g: Gimbal) -> dict[str, Any]:

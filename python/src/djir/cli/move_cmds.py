@@ -135,7 +135,7 @@ def speed_cmd(settings: Settings, yaw: float, roll: float, pitch: float, duratio
         start = time.monotonic()
         async with g.speed_stream(rate) as stream:
             stream.set(yaw=yaw, roll=roll, pitch=pitch)
-            await stream.wait(duration)  # raises at once if the stream fails
+            await stream.wait_failed(duration)  # raises at once if the stream fails
         elapsed = time.monotonic() - start
         return {
             "speed": {"yaw": yaw, "roll": roll, "pitch": pitch},
@@ -155,7 +155,7 @@ def speed_cmd(settings: Settings, yaw: float, roll: float, pitch: float, duratio
     return Action(body, human)
 
 
-async def _repeat(send: Callable[[], None], stop: Callable[[], None], duration: float, rate: float) -> int:
+async def _repeat(send: Callable[[], object], stop: Callable[[], object], duration: float, rate: float) -> int:
     """Send at ``rate`` for ``duration`` (external input must be repeated, like a held stick),
     then send the neutral position, also when cancelled (Ctrl-C, SIGTERM)."""
     sent = 0
