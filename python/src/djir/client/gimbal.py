@@ -130,6 +130,7 @@ __all__ = [
     "position_command",
     "joystick_command",
     "dial_command",
+    "param_id",
 ]
 
 log = logging.getLogger("djir.client")
@@ -284,7 +285,7 @@ class Gimbal:
         self._started = False
         self._closed = False
         self._failed: TransportError | None = None
-        self._failure_waiters: set[asyncio.Future[TransportError]] = set()
+        self._failure_waiters: set[asyncio.Future[TransportError | None]] = set()
         #: Latest attitude, joint angles, limits, stiffness, auto-tune progress.
         self.state = GimbalState()
         #: The answer to the version request made when starting (None if ``check=False``).
@@ -560,17 +561,23 @@ class Gimbal:
         """The transport error that ended this session (adapter gone), if one did."""
         return self._failed
 
-    async def wait_failed(self) -> TransportError:
+    async def wait_failed(self, timeout: float | None = None) -> TransportError | None:
         """Return the transport error as soon as the session fails (adapter unplugged,
-        reader thread ended); waits forever on a healthy session. Long-running code races
-        its work against it to notice a dead adapter at once instead of at its next send."""
+        reader thread ended); on a healthy session wait ``timeout`` seconds (None: forever)
+        and return None. Long-running code races its work against it to notice a dead
+        adapter at once instead of at its next send. (Streams have their own
+        ``wait_failed``, which raises the error instead.)"""
         if self._failed is not None:
             return self._failed
-        fut: asyncio.Future[TransportError] = asyncio.get_running_loop().create_future()
+        loop = asyncio.get_running_loop()
+        fut: asyncio.Future[TransportError | None] = loop.create_future()
         self._failure_waiters.add(fut)
+        timer = None if timeout is None else loop.call_later(max(0.0, timeout), _resolve_none, fut)
         try:
             return await fut
         finally:
+            if timer is not None:
+                timer.cancel()
             self._failure_waiters.discard(fut)
 
     # -- raw access ---------------------------------------------------------------------------
@@ -1059,6 +1066,29 @@ class _Connecting:
             await self._gimbal.close()
 
 
+def _resolve_none(fut: asyncio.Future[Any]) -> None:
+    if not fut.done():
+        fut.set_result(None)
+
+
+def _check_timeout(timeout: object) -> float:
+    if (
+        isinstance(timeout, bool)
+        or not isinstance(timeout, (int, float))
+        or not MIN_TIMEOUT_S <= timeout <= MAX_TIMEOUT_S
+    ):
+        raise FieldRangeError("timeout", timeout, f"{MIN_TIMEOUT_S:g}..{MAX_TIMEOUT_S:g} seconds")
+    return float(timeout)
+
+
+def _push_kind(kind: type[Any] | None) -> type[Push]:
+    if kind is None:
+        return Push
+    if not (isinstance(kind, type) and issubclass(kind, Push)):
+        raise FieldRangeError("kind", kind, "ParameterPush, AutoTuneStatus or None")
+    return kind
+
+
 # -- builders: arguments in real units -> the command sent. The methods above and the CLI
 # (which builds first to check its arguments before opening the adapter, and to echo what
 # is sent) use the same ones.
@@ -1103,22 +1133,9 @@ def dial_command(value: float) -> DialControl:
     return DialControl(ControllerType.DIAL, _deflection("value", value, DIAL_FULL_SCALE))
 
 
-def _check_timeout(timeout: object) -> float:
-    if (
-        isinstance(timeout, bool)
-        or not isinstance(timeout, (int, float))
-        or not MIN_TIMEOUT_S <= timeout <= MAX_TIMEOUT_S
-    ):
-        raise FieldRangeError("timeout", timeout, f"{MIN_TIMEOUT_S:g}..{MAX_TIMEOUT_S:g} seconds")
-    return float(timeout)
-
-
-def _push_kind(kind: type[Any] | None) -> type[Push]:
-    if kind is None:
-        return Push
-    if not (isinstance(kind, type) and issubclass(kind, Push)):
-        raise FieldRangeError("kind", kind, "ParameterPush, AutoTuneStatus or None")
-    return kind
+def param_id(param: str | int) -> int:
+    """A user-parameter name (:data:`USER_PARAM_IDS`) or raw ID 0..255 as its ID."""
+    return _param_id(param)
 
 
 def _param_id(param: str | int) -> int:
@@ -1139,7 +1156,7 @@ def _upper(value: object) -> object:
 
 def _deflection(field: str, value: object, full_scale: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not -MAX_DEFLECTION <= value <= MAX_DEFLECTION:
-        raise FieldRangeError(field, value, "-1.0..+1.0 (full deflection)")
+        raise FieldRangeError(field, value, f"-{MAX_DEFLECTION:.1f}..+{MAX_DEFLECTION:.1f} (full deflection)")
     return round(value * full_scale)
 
 

@@ -177,6 +177,13 @@ class _Stream:
             return False
         return True
 
+    async def wait(self, timeout: float | None = None) -> None:
+        """Hold the stream for ``timeout`` seconds (until it ends when None), returning
+        early when it is stopped, and raising its error as soon as it fails (adapter gone,
+        send refused) instead of sleeping on: ``await stream.wait(10)`` in place of
+        ``await asyncio.sleep(10)``. (:meth:`wait_failed` with no result.)"""
+        await self.wait_failed(timeout)
+
     def _check(self) -> None:
         if self._error is not None:
             raise fresh(self._error)

@@ -26,7 +26,7 @@ from typing import Any, Generic, TypeVar, overload
 import can
 
 from ..angle_order import LegacyAngleOrder
-from ..errors import ClientClosedError, DjirError
+from ..errors import ClientClosedError, DjirError, TransportError
 from ..protocol.commands import (
     DEVICE_ID_SDK,
     AutoTuneType,
@@ -237,6 +237,24 @@ class SyncGimbal:
     @property
     def stats(self) -> dict[str, dict[str, int]]:
         return self._g.stats
+
+    @property
+    def failed(self) -> TransportError | None:
+        return self._g.failed
+
+    def wait_failed(self, timeout: float | None = None) -> TransportError | None:
+        """Blocking, at most ``timeout`` seconds (None: no limit): returns None if the
+        session is still healthy then."""
+        if self._closed:
+            return self._g.failed
+
+        async def wait() -> TransportError | None:
+            try:
+                return await asyncio.wait_for(self._g.wait_failed(), timeout)
+            except (TimeoutError, asyncio.TimeoutError):
+                return None
+
+        return self._run(wait())
 
     @property
     def transaction_stats(self) -> TransactionStats:
