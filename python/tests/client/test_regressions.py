@@ -439,16 +439,18 @@ async def test_a_stream_needs_only_the_stream_host_interface(channel: str) -> No
 
 
 def test_distinct_things_have_distinct_public_names() -> None:
-    """StreamStats, the emulator's state classes and the timeout constants shared names
-    with different things in other modules."""
+    """StreamStats (the client's streams and the protocol's reassembler), the emulator's
+    state classes and the timeout constants shared names with different things in other
+    modules."""
     import djir.client as client
     import djir.emulator as emulator
+    import djir.protocol as protocol
     import djir.transaction as transaction
     import djir.transport as transport
 
     seen: dict[str, tuple[str, object]] = {}
     clashes = []
-    for mod in (client, emulator, transport, transaction):
+    for mod in (client, emulator, transport, transaction, protocol):
         for name in mod.__all__:
             obj = getattr(mod, name)
             if name in seen and seen[name][1] is not obj:

@@ -27,7 +27,7 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamHost, StreamStats
+from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamHost, CommandStreamStats
 from .subscriptions import PushSubscription
 from .sync import SyncFocusStream, SyncGimbal, SyncSpeedStream, SyncSubscription
 
@@ -56,7 +56,7 @@ __all__ = [
     "GimbalState",
     "SpeedStream",
     "FocusStream",
-    "StreamStats",
+    "CommandStreamStats",
     "FAILSAFE_S",
     "PushSubscription",
     "SyncSpeedStream",

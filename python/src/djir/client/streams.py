@@ -37,7 +37,7 @@ if TYPE_CHECKING:
 __all__ = [
     "SpeedStream",
     "FocusStream",
-    "StreamStats",
+    "CommandStreamStats",
     "StreamHost",
     "FAILSAFE_S",
     "MIN_RATE_HZ",
@@ -82,9 +82,10 @@ class StreamHost(Protocol):
 
 
 @dataclass
-class StreamStats:
+class CommandStreamStats:
     """What a speed or focus stream did; counters only grow. (Not the session's
-    :class:`~djir.transaction.TransactionStats` nor the transport's counters.)"""
+    :class:`~djir.transaction.TransactionStats`, nor the byte-stream reassembler's
+    :class:`djir.protocol.StreamStats`.)"""
 
     sent: int = 0
     acknowledged: int = 0
@@ -116,7 +117,7 @@ class _Stream:
         self._host = host
         self.rate_hz = _check_rate(rate_hz)
         self.period = 1.0 / self.rate_hz
-        self.stats = StreamStats()
+        self.stats = CommandStreamStats()
         self._handle: asyncio.TimerHandle | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
         self._deadline = 0.0

@@ -52,7 +52,7 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FocusStream, SpeedStream, StreamStats
+from .streams import FocusStream, SpeedStream, CommandStreamStats
 from .subscriptions import PushSubscription
 
 __all__ = ["SyncGimbal", "SyncSpeedStream", "SyncFocusStream", "SyncSubscription"]
@@ -477,7 +477,7 @@ class _SyncStream:
         self._stream = stream
 
     @property
-    def stats(self) -> StreamStats:
+    def stats(self) -> CommandStreamStats:
         return self._stream.stats
 
     @property
