@@ -27,7 +27,7 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FAILSAFE_S, FocusStream, SpeedStream, StreamHost, CommandStreamStats
+from .streams import FAILSAFE_S, CommandStreamStats, FocusStream, SpeedStream, StreamHost
 from .subscriptions import PushSubscription
 from .sync import SyncFocusStream, SyncGimbal, SyncSpeedStream, SyncSubscription
 

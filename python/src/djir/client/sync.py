@@ -52,7 +52,7 @@ from .results import (
     Version,
 )
 from .state import GimbalState
-from .streams import FocusStream, SpeedStream, CommandStreamStats
+from .streams import CommandStreamStats, FocusStream, SpeedStream
 from .subscriptions import PushSubscription
 
 __all__ = ["SyncGimbal", "SyncSpeedStream", "SyncFocusStream", "SyncSubscription"]
