@@ -53,7 +53,7 @@ from .results import (
 )
 from .state import GimbalState
 from .streams import CommandStreamStats, FocusStream, SpeedStream
-from .subscriptions import PushSubscription
+from .subscriptions import DEFAULT_CALLBACK_BACKLOG, PushSubscription
 
 __all__ = ["SyncGimbal", "SyncSpeedStream", "SyncFocusStream", "SyncSubscription"]
 
@@ -355,7 +355,7 @@ class SyncGimbal:
         return SyncSubscription(self, self._call(lambda: self._g.subscribe(kind, maxsize=maxsize)))
 
     def on_push(
-        self, callback: Callable[[Any], Any], kind: type[Any] | None = None, *, backlog: int = 16
+        self, callback: Callable[[Any], Any], kind: type[Any] | None = None, *, backlog: int = DEFAULT_CALLBACK_BACKLOG
     ) -> Callable[[], None]:
         """The callback runs in the loop thread; the returned function unsubscribes."""
         remove = self._call(lambda: self._g.on_push(callback, kind, backlog=backlog))

@@ -33,7 +33,8 @@ Behaviour in one paragraph: the emulator listens on 0x223 only and answers on 0x
 CmdType 0x20 and the command's SEQ, in the configured reply layout, immediately from its
 receive thread (fault injection may drop, corrupt, duplicate, delay or reorder replies).
 Nothing is answered for CmdType 0, nor for commands that have no reply (joystick/dial
-0E/0A, focus set-position, the host's version announcement). Malformed payloads get return
+0E/0A, focus set-position, the host's version announcement), nor, with
+``silent_autotune_track``, for 0E/0F and 0E/11 (the document shows no reply for them). Malformed payloads get return
 code 0x01, commands it cannot carry out 0x02. Packets with a bad CRC are dropped silently
 and counted. Pushes (0E/08 at ``push_rate_hz`` after 0E/07 enable, 0E/10 during auto-tune)
 are command frames with CmdType 0x00 and the gimbal's own SEQ counter.
