@@ -44,8 +44,13 @@ def _until(cond: Callable[[], bool], timeout: float = 10.0) -> bool:
 
 def _kill_adapter_under(sim_factory: Any, args: list[str]) -> tuple[int, str, float]:
     """Run ``djir ARGS`` against a fresh ``djir sim --pty``, kill the sim once the command
-    is running; return (exit code, stderr, seconds from the kill to the command's end)."""
-    sim = sim_factory("--push-rate", "20")
+    is running; return (exit code, stderr, seconds from the kill to the command's end).
+    ``SIM:--opt,value`` as the first argument passes options to the sim."""
+    sim_args = ["--push-rate", "20"]
+    if args and args[0].startswith("SIM:"):
+        sim_args += args[0][4:].split(",")
+        args = args[1:]
+    sim = sim_factory(*sim_args)
     p = _popen("--interface", "slcan", "--channel", sim.path, *args)
     try:
         # Running: the command opened the port (the sim logs it), then had time to start.
@@ -88,6 +93,8 @@ def test_adapter_vanishing_under_a_running_command_exits_3_with_one_message(sim_
             ["sniff", "--duration", "30"],
             ["autotune", "--max-time", "30"],
             ["joystick", "--yaw", "0.2", "--for", "30"],
+            # A plain read waiting for its reply (every reply delayed by 5 s).
+            ["SIM:--delay,1,--delay-s,5", "--timeout", "20", "angles"],
         ],
         within=5.0,
     )
