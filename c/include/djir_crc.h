@@ -9,8 +9,9 @@
  * Table-driven. DJIR_CRC_SMALL_TABLES=1 selects 16-entry nibble tables (96 bytes of const
  * data instead of 1536) at about twice the cost per byte; it is the default on ARMv6-M and
  * ARMv8-M Baseline (Cortex-M0, M0+, M23), where flash is tightest; define it to 0 to get the
- * 256-entry tables there too. DJIR_CRC_FAST=1 (hosts) adds slicing tables (3.5 KiB) for
- * about half the time per byte. Results are identical in every configuration.
+ * 256-entry tables there too. DJIR_CRC_FAST=1 adds slicing tables (3.5 KiB) for about half
+ * the time per byte; it is the default where pointers are 64-bit (hosts), 0 elsewhere.
+ * Results are identical in every configuration.
  */
 #ifndef DJIR_CRC_H
 #define DJIR_CRC_H
@@ -26,6 +27,16 @@ extern "C" {
 #define DJIR_CRC_SMALL_TABLES 1
 #else
 #define DJIR_CRC_SMALL_TABLES 0
+#endif
+#endif
+
+/* Slicing tables by default where pointers are 64-bit (hosts and application processors,
+   never a flash-constrained microcontroller); define DJIR_CRC_FAST to 0 or 1 to choose. */
+#ifndef DJIR_CRC_FAST
+#if !DJIR_CRC_SMALL_TABLES && defined(UINTPTR_MAX) && UINTPTR_MAX > 0xFFFFFFFFu
+#define DJIR_CRC_FAST 1
+#else
+#define DJIR_CRC_FAST 0
 #endif
 #endif
 

@@ -386,21 +386,41 @@ static const uint32_t crc32_slice[4][256] = {
 uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
 {
     size_t i = 0;
-    for (; i + 4u <= len; i += 4u) {
+    size_t n4 = len & ~(size_t)3u;
+    for (; i < n4; i += 4u) {
         crc ^= load_le32(data + i);
         crc = crc32_slice[3][crc & 0xFFu] ^ crc32_slice[2][(crc >> 8) & 0xFFu] ^ crc32_slice[1][(crc >> 16) & 0xFFu] ^
               crc32_slice[0][crc >> 24];
     }
-    for (; i < len; i++) {
+    switch (len & 3u) { /* the last 0..3 bytes, unrolled */
+    case 3u:
+        crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i++]) & 0xFFu];
+        /* fall through */
+    case 2u:
+        crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i++]) & 0xFFu];
+        /* fall through */
+    case 1u:
         crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i]) & 0xFFu];
+        break;
+    default:
+        break;
     }
     return crc;
 }
 #else
 uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
 {
-    size_t i;
-    for (i = 0; i < len; i++) {
+    size_t i = 0;
+#if !defined(__OPTIMIZE_SIZE__)
+    /* Unrolled by four: the loop test and index update are a third of a byte step. */
+    for (; i + 4u <= len; i += 4u) {
+        crc = (crc >> 8) ^ crc32_table[(crc ^ data[i]) & 0xFFu];
+        crc = (crc >> 8) ^ crc32_table[(crc ^ data[i + 1u]) & 0xFFu];
+        crc = (crc >> 8) ^ crc32_table[(crc ^ data[i + 2u]) & 0xFFu];
+        crc = (crc >> 8) ^ crc32_table[(crc ^ data[i + 3u]) & 0xFFu];
+    }
+#endif
+    for (; i < len; i++) {
         crc = (crc >> 8) ^ crc32_table[(crc ^ data[i]) & 0xFFu];
     }
     return crc;
@@ -413,6 +433,18 @@ uint16_t djir_crc16_header(const uint8_t header[10])
 {
 #if DJIR_CRC_SMALL_TABLES
     return djir_crc16_update(DJIR_CRC16_INIT, header, 10);
+#elif DJIR_CRC_FAST
+    unsigned c = DJIR_CRC16_INIT;
+#define STEP2(i)                                                                                                       \
+    c ^= (unsigned)header[i] | ((unsigned)header[(i) + 1] << 8);                                                       \
+    c = (unsigned)crc16_slice1[c & 0xFFu] ^ crc16_table[c >> 8]
+    STEP2(0);
+    STEP2(2);
+    STEP2(4);
+    STEP2(6);
+    STEP2(8);
+#undef STEP2
+    return (uint16_t)c;
 #else
     unsigned c = DJIR_CRC16_INIT;
 #define STEP(i) c = (c >> 8) ^ crc16_table[(c ^ header[i]) & 0xFFu]

@@ -34,7 +34,19 @@ target_include_directories(djir_crc_fast PRIVATE ../include)
 target_compile_definitions(djir_crc_fast PRIVATE DJIR_CRC_FAST=1
   djir_crc16_update=fast_crc16_update djir_crc32_update=fast_crc32_update
   djir_crc16=fast_crc16 djir_crc32=fast_crc32 djir_crc16_header=fast_crc16_header)
-target_sources(test_internal PRIVATE $<TARGET_OBJECTS:djir_crc_small> $<TARGET_OBJECTS:djir_crc_fast>)
+add_library(djir_crc_plain OBJECT ../src/djir_crc.c)
+target_include_directories(djir_crc_plain PRIVATE ../include)
+target_compile_definitions(djir_crc_plain PRIVATE DJIR_CRC_FAST=0
+  djir_crc16_update=plain_crc16_update djir_crc32_update=plain_crc32_update
+  djir_crc16=plain_crc16 djir_crc32=plain_crc32 djir_crc16_header=plain_crc16_header)
+# The reassembler without its fast paths (what -Os builds get), to compare event by event.
+add_library(djir_stream_lean OBJECT ../src/djir_stream.c)
+target_include_directories(djir_stream_lean PRIVATE ../include)
+target_compile_definitions(djir_stream_lean PRIVATE DJIR_STREAM_FAST_PATHS=0
+  djir_stream_init=lean_stream_init djir_stream_feed=lean_stream_feed djir_stream_flush=lean_stream_flush
+  djir_stream_reset=lean_stream_reset djir_stream_buffered=lean_stream_buffered)
+target_sources(test_internal PRIVATE $<TARGET_OBJECTS:djir_crc_small> $<TARGET_OBJECTS:djir_crc_fast>
+  $<TARGET_OBJECTS:djir_crc_plain> $<TARGET_OBJECTS:djir_stream_lean>)
 add_executable(test_vectors test_vectors.c msg_pack.c ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h)
 target_include_directories(test_vectors PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_vectors PRIVATE djir_decode_driver)

@@ -5,7 +5,8 @@
  *  - every emitted packet passes djir_packet_decode (both CRCs verified);
  *  - the event sequence does not depend on the chunking;
  *  - conservation: every input byte is skipped, part of a packet, or a dropped SOF;
- * and the small and the fast (slicing) CRC tables compute exactly what the full tables do.
+ *  - the reassembler without its fast paths (the -Os build) yields the same events;
+ * and the small, the plain 256-entry and the fast (slicing) CRC tables compute the same CRCs.
  */
 #include "djir.h"
 #include "test_util.h"
@@ -16,6 +17,27 @@ uint16_t fast_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
 uint32_t fast_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
 uint16_t small_crc16_header(const uint8_t header[10]);
 uint16_t fast_crc16_header(const uint8_t header[10]);
+uint16_t plain_crc16_update(uint16_t crc, const uint8_t *data, size_t len);
+uint32_t plain_crc32_update(uint32_t crc, const uint8_t *data, size_t len);
+uint16_t plain_crc16_header(const uint8_t header[10]);
+/* djir_stream.c built with DJIR_STREAM_FAST_PATHS=0 (the -Os configuration) */
+int lean_stream_init(djir_stream_t *s, uint8_t *buf, uint16_t max_len);
+size_t lean_stream_feed(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev);
+int lean_stream_flush(djir_stream_t *s, djir_stream_event_t *ev);
+size_t lean_stream_buffered(const djir_stream_t *s);
+
+typedef struct {
+    const char *name;
+    int (*init)(djir_stream_t *s, uint8_t *buf, uint16_t max_len);
+    size_t (*feed)(djir_stream_t *s, const uint8_t *data, size_t len, djir_stream_event_t *ev);
+    int (*flush)(djir_stream_t *s, djir_stream_event_t *ev);
+    size_t (*buffered)(const djir_stream_t *s);
+} impl_t;
+
+static const impl_t fast_impl = {"fast paths", djir_stream_init, djir_stream_feed, djir_stream_flush,
+                                 djir_stream_buffered};
+static const impl_t lean_impl = {"lean (-Os)", lean_stream_init, lean_stream_feed, lean_stream_flush,
+                                 lean_stream_buffered};
 
 static uint32_t rng_state = 12345u;
 
@@ -97,7 +119,8 @@ static void record(events_t *e, const djir_stream_event_t *ev)
     }
 }
 
-static void run(events_t *e, uint16_t max_len, int chunking)
+/* chunking: 0 whole, 1 8-byte frames, 2 random 1..64, 3 random CAN DLCs 1..8 */
+static void run_impl(const impl_t *impl, events_t *e, uint16_t max_len, int chunking)
 {
     static uint8_t buf[DJIR_MAX_PACKET_LEN];
     djir_stream_t s;
@@ -105,9 +128,12 @@ static void run(events_t *e, uint16_t max_len, int chunking)
     size_t off = 0;
     uint64_t dropped;
     memset(e, 0, sizeof(*e));
-    djir_stream_init(&s, buf, max_len);
+    impl->init(&s, buf, max_len);
     while (off < corpus_len) {
-        size_t c = chunking == 0 ? corpus_len : chunking == 1 ? 8 : 1 + rnd() % 64;
+        size_t c = chunking == 0   ? corpus_len
+                   : chunking == 1 ? 8
+                   : chunking == 2 ? 1 + rnd() % 64
+                                   : 1 + rnd() % 8;
         const uint8_t *p = corpus + off;
         size_t left;
         if (c > corpus_len - off) {
@@ -115,7 +141,7 @@ static void run(events_t *e, uint16_t max_len, int chunking)
         }
         left = c;
         for (;;) {
-            size_t used = djir_stream_feed(&s, p, left, &ev);
+            size_t used = impl->feed(&s, p, left, &ev);
             CHECK(used <= left);
             CHECK(s.head <= s.tail && s.tail <= s.max_len);
             p += used;
@@ -128,16 +154,21 @@ static void run(events_t *e, uint16_t max_len, int chunking)
         }
         off += c;
     }
-    while (djir_stream_flush(&s, &ev)) {
+    while (impl->flush(&s, &ev)) {
         CHECK(s.head <= s.tail && s.tail <= s.max_len);
         record(e, &ev);
     }
-    CHECK(djir_stream_buffered(&s) == 0);
+    CHECK(impl->buffered(&s) == 0);
     dropped = (uint64_t)s.stats.bad_length + s.stats.bad_crc16 + s.stats.bad_crc32 + s.stats.truncated;
     CHECK_MSG(s.stats.skipped_bytes + e->packet_bytes + dropped == corpus_len,
               "conservation: %lu skipped + %lu packet + %lu dropped != %lu", (unsigned long)s.stats.skipped_bytes,
               (unsigned long)e->packet_bytes, (unsigned long)dropped, (unsigned long)corpus_len);
     CHECK(s.stats.packets > 0);
+}
+
+static void run(events_t *e, uint16_t max_len, int chunking)
+{
+    run_impl(&fast_impl, e, max_len, chunking);
 }
 
 static void same(const events_t *a, const events_t *b, const char *what)
@@ -156,9 +187,19 @@ int main(void)
     same(&ev_a, &ev_b, "whole vs 8-byte frames");
     run(&ev_b, DJIR_MAX_PACKET_LEN, 2);
     same(&ev_a, &ev_b, "whole vs random chunks");
+    run(&ev_b, DJIR_MAX_PACKET_LEN, 3);
+    same(&ev_a, &ev_b, "whole vs random CAN DLCs");
+    run_impl(&lean_impl, &ev_b, DJIR_MAX_PACKET_LEN, 1);
+    same(&ev_a, &ev_b, "fast paths vs lean: 8-byte frames");
+    run_impl(&lean_impl, &ev_b, DJIR_MAX_PACKET_LEN, 3);
+    same(&ev_a, &ev_b, "fast paths vs lean: random CAN DLCs");
     run(&ev_a, 64, 0);
     run(&ev_b, 64, 2);
     same(&ev_a, &ev_b, "max_len 64: whole vs random chunks");
+    run(&ev_b, 64, 1);
+    same(&ev_a, &ev_b, "max_len 64: whole vs 8-byte frames");
+    run_impl(&lean_impl, &ev_b, 64, 3);
+    same(&ev_a, &ev_b, "max_len 64: fast whole vs lean random CAN DLCs");
 
     /* small tables == full tables */
     for (i = 0; i < 2000; i++) {
@@ -173,6 +214,9 @@ int main(void)
         CHECK(djir_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
         CHECK(small_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
         CHECK(fast_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
+        CHECK(plain_crc16_update(c16, corpus + off, n) == djir_crc16_update(c16, corpus + off, n));
+        CHECK(plain_crc32_update(c32, corpus + off, n) == djir_crc32_update(c32, corpus + off, n));
+        CHECK(plain_crc16_header(corpus + off) == djir_crc16(corpus + off, 10));
     }
     printf("corpus %lu bytes, %u events\n", (unsigned long)corpus_len, (unsigned)ev_a.n);
     return t_finish("test_internal");
