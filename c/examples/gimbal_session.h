@@ -12,8 +12,20 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "djir.h"
+
+/* The first SEQ of this session (djir_platform_t.first_seq), so that a late reply meant
+   for the previous run cannot match this one: a free-running clock mixed with the process
+   ID. On a microcontroller: a hardware RNG, a free-running timer or the unique ID. */
+static uint16_t session_first_seq(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint16_t)((uint32_t)ts.tv_nsec ^ ((uint32_t)ts.tv_sec << 7) ^ ((uint32_t)getpid() * 40503u));
+}
 
 /* Wait up to timeout_ms for one frame; 1 = got one, 0 = timeout, <0 = adapter error. */
 typedef int (*session_recv_fn)(void *ctx, uint32_t *id, unsigned *flags, uint8_t *data, size_t *dlc, int timeout_ms);
@@ -107,18 +119,16 @@ static int run_session(djir_client_t *c, session_recv_fn recv, void *ctx, double
     session_wait_t w;
     djir_module_version_reply_t v;
     djir_position_control_t move;
-    uint8_t payload[8];
+    uint8_t payload[8]; /* 0E/09: 4 bytes, 8 with has_version */
     djir_module_version_t q;
-    int n;
     int rc;
 
     /* 1. version */
     memset(&q, 0, sizeof(q));
     q.device_id = DJIR_DEVICE_ID_SDK;
-    n = djir_module_version_pack(&q, payload, sizeof(payload), NULL);
     memset(&w, 0, sizeof(w));
-    rc = djir_client_send(c, DJIR_CMD_SET_GIMBAL, DJIR_CMD_MODULE_VERSION, payload, (size_t)n,
-                          DJIR_CMD_TYPE_REPLY_REQUIRED, 500, session_on_reply, &w);
+    rc = DJIR_CLIENT_REQUEST(c, payload, module_version, DJIR_CMD_SET_GIMBAL, DJIR_CMD_MODULE_VERSION, &q, 500,
+                             session_on_reply, &w);
     if (rc < 0 || session_wait(c, recv, ctx, &w) != 0) {
         return 1;
     }
@@ -162,8 +172,8 @@ static int run_session(djir_client_t *c, session_recv_fn recv, void *ctx, double
         return 1;
     }
     printf("stats: %lu replies, %lu timeouts, %lu frames of other traffic, %lu bad CRCs\n",
-           (unsigned long)c->stats.replies, (unsigned long)c->stats.timeouts, (unsigned long)c->stats.foreign_frames,
-           (unsigned long)(c->rx_stats->bad_crc16 + c->rx_stats->bad_crc32));
+           (unsigned long)c->stats.replies, (unsigned long)c->stats.timeouts, (unsigned long)c->rx.foreign_frames,
+           (unsigned long)(c->rx.stream.stats.bad_crc16 + c->rx.stream.stats.bad_crc32));
     return 0;
 }
 

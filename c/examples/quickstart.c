@@ -90,6 +90,7 @@ int main(void)
     platform.send_frame = send_frame;
     platform.now_ms = now_ms;
     platform.ctx = &bus;
+    platform.first_seq = 0x1234; /* per session: from a hardware RNG, a free-running timer or the unique ID */
     if (djir_client_init(&gimbal, &platform, NULL, NULL) != DJIR_OK) {
         return 1;
     }

@@ -219,6 +219,7 @@ int main(int argc, char **argv)
     plat.send_frame = slcan_send;
     plat.now_ms = now_ms;
     plat.ctx = &s;
+    plat.first_seq = session_first_seq();
     djir_client_init(&client, &plat, NULL, NULL);
     rc = run_session(&client, slcan_recv, &s, args[0], args[1], args[2], args[3]);
     (void)write_all(s.fd, "C\r", 2);

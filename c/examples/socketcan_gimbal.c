@@ -126,6 +126,7 @@ int main(int argc, char **argv)
     plat.send_frame = can_send;
     plat.now_ms = now_ms;
     plat.ctx = &fd;
+    plat.first_seq = session_first_seq();
     djir_client_init(&client, &plat, NULL, NULL);
     rc = run_session(&client, can_recv, &fd, args[0], args[1], args[2], args[3]);
     close(fd);

@@ -132,7 +132,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         /* C1: bounded state */
         INVARIANT(djir_client_pending(&c) <= DJIR_CLIENT_PENDING);
-        INVARIANT(c.stream.head <= c.stream.tail && c.stream.tail <= c.stream.max_len);
+        INVARIANT(c.rx.stream.head <= c.rx.stream.tail && c.rx.stream.tail <= c.rx.stream.max_len);
         /* C2: every accepted request is answered exactly once (so far: at most once) */
         INVARIANT(callbacks + djir_client_pending(&c) == sent_ok);
     }

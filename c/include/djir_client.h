@@ -10,9 +10,12 @@
  * Typical loop (bare metal or RTOS task):
  *
  *     djir_client_t gimbal;                    // ~0.5 KiB with the defaults
+ *     platform.first_seq = (uint16_t)hardware_random();   // see djir_platform_t.first_seq
  *     djir_client_init(&gimbal, &platform, on_push, NULL);
  *     djir_position_control_t move = {0, 0, 300, true, false, false, false, 20};
- *     djir_client_position_control(&gimbal, &move, 500, on_reply, NULL);
+ *     uint8_t buf[DJIR_POSITION_CONTROL_LEN];
+ *     DJIR_CLIENT_REQUEST(&gimbal, buf, position_control, DJIR_CMD_SET_GIMBAL, DJIR_CMD_POSITION_CONTROL,
+ *                         &move, 500, on_reply, NULL);
  *     for (;;) {
  *         if (can_receive(&id, data, &dlc)) djir_client_on_frame(&gimbal, id, 0, data, dlc);
  *         djir_client_poll(&gimbal);           // fires timeouts
@@ -27,8 +30,8 @@
 #ifndef DJIR_CLIENT_H
 #define DJIR_CLIENT_H
 
+#include "djir_can.h"
 #include "djir_commands.h"
-#include "djir_stream.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -60,10 +63,22 @@ typedef struct djir_platform {
     void (*lock)(void *ctx);
     void (*unlock)(void *ctx);
     void *ctx;
-    /** CAN IDs; 0 means the defaults (tx 0x223, rx 0x222). */
+    /** CAN IDs (11-bit, 0..0x7FF); 0 means the defaults (tx 0x223, rx 0x222). */
     uint32_t tx_id;
     uint32_t rx_id;
+    /** SEQ of the first request, clamped into DJIR_CLIENT_SEQ_FIRST..DJIR_CLIENT_SEQ_LAST
+     *  (so 0 means 0x0003, the sequence DJI's demo starts with). Every session that starts
+     *  at the same SEQ can be handed a late reply meant for the session before it (a
+     *  reset, a reboot, a second program on the bus): seed it per session from a hardware
+     *  RNG, a free-running timer or counter read at start-up, or the MCU's unique ID mixed
+     *  with a boot counter. */
+    uint16_t first_seq;
 } djir_platform_t;
+
+/** SEQ range the client uses, as DJI's demo does: first_seq is clamped into it and the
+ *  counter wraps from DJIR_CLIENT_SEQ_LAST back to DJIR_CLIENT_SEQ_FIRST. */
+#define DJIR_CLIENT_SEQ_FIRST 0x0003u
+#define DJIR_CLIENT_SEQ_LAST 0xFFFDu
 
 /** What a reply callback receives. */
 typedef struct djir_reply {
@@ -89,7 +104,6 @@ typedef struct djir_client_stats {
     uint32_t pushes;          /**< pushes / gimbal-side commands delivered */
     uint32_t timeouts;        /**< requests that timed out */
     uint32_t send_errors;     /**< sends refused by the platform */
-    uint32_t foreign_frames;  /**< CAN frames not on rx_id (or extended/remote/error) */
     uint32_t undecodable;     /**< well-framed packets too short or encrypted */
 } djir_client_stats_t;
 
@@ -104,13 +118,14 @@ typedef struct djir_pending {
 } djir_pending_t;
 
 /** One gimbal connection. Caller-owned; treat the members as read-only, and do not copy
- *  it after djir_client_init (it points into itself: its reassembler buffer, rx_stats). */
+ *  it after djir_client_init (its reassembler points into rx_buf). The receive side is a
+ *  djir_can_rx_t: rx.foreign_frames counts frames of other traffic (other IDs, extended,
+ *  remote, error frames, DLC above 8), rx.stream.stats the reassembler's counters. */
 typedef struct djir_client {
     djir_platform_t platform;
     djir_push_fn on_push;
     void *push_user;
-    djir_stream_t stream;
-    djir_stream_stats_t *rx_stats; /**< == &stream.stats */
+    djir_can_rx_t rx;
     djir_client_stats_t stats;
     djir_pending_t pending[DJIR_CLIENT_PENDING];
     uint16_t next_seq;
@@ -120,8 +135,9 @@ typedef struct djir_client {
 
 /**
  * Initialise `c` with a copy of *platform and the optional push callback (on_push may be
- * NULL). Returns DJIR_OK or DJIR_E_ARG (NULL c/platform, or send_frame/now_ms missing).
- * Cost: O(DJIR_CLIENT_PENDING).
+ * NULL); the first request gets platform->first_seq (clamped). Returns DJIR_OK,
+ * DJIR_E_ARG (NULL c/platform, or send_frame/now_ms missing) or DJIR_E_RANGE (tx_id or
+ * rx_id above 0x7FF). Cost: O(DJIR_CLIENT_PENDING).
  */
 int djir_client_init(djir_client_t *c, const djir_platform_t *platform, djir_push_fn on_push, void *push_user);
 
@@ -140,21 +156,47 @@ int djir_client_init(djir_client_t *c, const djir_platform_t *platform, djir_pus
 int djir_client_send(djir_client_t *c, uint8_t cmd_set, uint8_t cmd_id, const uint8_t *payload, size_t len,
                      uint8_t cmd_type, uint32_t timeout_ms, djir_reply_fn on_reply, void *user);
 
-/** Pack and send 0E/00 (reply required). Errors: djir_position_control_pack's, then
- *  djir_client_send's. Returns the SEQ. */
+/**
+ * Send a typed command that wants a reply (DJIR_CMD_TYPE_REPLY_REQUIRED): `packed` is what
+ * the command's djir_*_pack function returned for payload, i.e. its length or a negative
+ * error code, which is returned as is (nothing sent). Packing and sending thus chain in one
+ * expression; DJIR_CLIENT_REQUEST writes it for you. Otherwise exactly djir_client_send.
+ * Returns the SEQ or an error. Cost: as djir_client_send.
+ */
+int djir_client_request(djir_client_t *c, uint8_t cmd_set, uint8_t cmd_id, const uint8_t *payload, int packed,
+                        uint32_t timeout_ms, djir_reply_fn on_reply, void *user);
+
+/**
+ * Pack *m with djir_<name>_pack into the caller's array `buf` (sized with the command's
+ * DJIR_*_LEN) and send it with a reply required; evaluates to the SEQ or an error code:
+ *
+ *     uint8_t buf[DJIR_SET_ANGLE_LIMITS_LEN];
+ *     int seq = DJIR_CLIENT_REQUEST(&gimbal, buf, set_angle_limits, DJIR_CMD_SET_GIMBAL,
+ *                                   DJIR_CMD_SET_ANGLE_LIMITS, &limits, 500, on_reply, NULL);
+ *
+ * The pack function's parameter type checks m's type. `buf` must be an array (sizeof).
+ */
+#define DJIR_CLIENT_REQUEST(c, buf, name, cmd_set, cmd_id, m, timeout_ms, on_reply, user)                             \
+    djir_client_request((c), (cmd_set), (cmd_id), (buf), djir_##name##_pack((m), (buf), sizeof(buf), NULL),           \
+                        (timeout_ms), (on_reply), (user))
+
+/* Shorthands for the four most common requests (kept for source compatibility; each is
+   DJIR_CLIENT_REQUEST with its command). */
+/** 0E/00 (the reply body is a return code: djir_status_reply_unpack). */
 int djir_client_position_control(djir_client_t *c, const djir_position_control_t *m, uint32_t timeout_ms,
                                  djir_reply_fn on_reply, void *user);
-/** Pack and send 0E/01 (reply required). */
+/** 0E/01. */
 int djir_client_speed_control(djir_client_t *c, const djir_speed_control_t *m, uint32_t timeout_ms,
                               djir_reply_fn on_reply, void *user);
-/** Pack and send 0E/02 (reply required; unpack the body with djir_angles_reply_unpack). */
+/** 0E/02 (unpack the body with djir_angles_reply_unpack). */
 int djir_client_get_angles(djir_client_t *c, uint8_t query, uint32_t timeout_ms, djir_reply_fn on_reply,
                            void *user);
-/** Pack and send 0E/07 (reply required). */
+/** 0E/07. */
 int djir_client_set_push(djir_client_t *c, uint8_t action, uint32_t timeout_ms, djir_reply_fn on_reply, void *user);
 
 /**
- * Feed one received CAN frame. Frames not on rx_id are counted (stats.foreign_frames).
+ * Feed one received CAN frame (through c->rx, djir_can_rx_feed: frames that are not ours
+ * are counted in c->rx.foreign_frames).
  * Completed packets are dispatched: a reply (CmdType bit 5) to the pending request with
  * its SEQ (and, in the latest layout, the same CmdSet/CmdID), others counted as unmatched;
  * a command frame from the gimbal to on_push. Never fails on bus input.

@@ -97,6 +97,12 @@ const char *djir_strerror(int err);
 #define DJIR_CMD_SET_CAMERA 0x0Du
 #define DJIR_CMD_SET_GIMBAL 0x0Eu
 
+/** 0E/0A external control full scale: a joystick axis speed runs -15000..15000, the dial
+ *  -2048..2048 (0 is centred; the pack functions refuse anything beyond). Scale a
+ *  deflection d in -1..1 as (int16_t)(d * DJIR_JOYSTICK_FULL_SCALE). */
+#define DJIR_JOYSTICK_FULL_SCALE 15000
+#define DJIR_DIAL_FULL_SCALE 2048
+
 /** CAN IDs: the host transmits on 0x223 and listens on 0x222. */
 #define DJIR_CAN_ID_HOST_TX 0x223u
 #define DJIR_CAN_ID_GIMBAL_TX 0x222u

@@ -8,13 +8,16 @@
 #include "djir_packet.h"
 
 /* DJI's demo keeps SEQ in 0x0003..0xFFFD. */
-#define SEQ_FIRST 0x0003u
-#define SEQ_LAST 0xFFFDu
+#define SEQ_FIRST DJIR_CLIENT_SEQ_FIRST
+#define SEQ_LAST DJIR_CLIENT_SEQ_LAST
 
 int djir_client_init(djir_client_t *c, const djir_platform_t *platform, djir_push_fn on_push, void *push_user)
 {
     if (c == NULL || platform == NULL || platform->send_frame == NULL || platform->now_ms == NULL) {
         return DJIR_E_ARG;
+    }
+    if (platform->tx_id > 0x7FFu || platform->rx_id > 0x7FFu) {
+        return DJIR_E_RANGE;
     }
     memset(c, 0, sizeof(*c));
     c->platform = *platform;
@@ -26,9 +29,10 @@ int djir_client_init(djir_client_t *c, const djir_platform_t *platform, djir_pus
     }
     c->on_push = on_push;
     c->push_user = push_user;
-    c->next_seq = SEQ_FIRST;
-    c->rx_stats = &c->stream.stats;
-    return djir_stream_init(&c->stream, c->rx_buf, (uint16_t)DJIR_CLIENT_MAX_PACKET_LEN);
+    c->next_seq = platform->first_seq < SEQ_FIRST  ? (uint16_t)SEQ_FIRST
+                  : platform->first_seq > SEQ_LAST ? (uint16_t)SEQ_LAST
+                                                   : platform->first_seq;
+    return djir_can_rx_init(&c->rx, c->platform.rx_id, c->rx_buf, (uint16_t)DJIR_CLIENT_MAX_PACKET_LEN);
 }
 
 static int seq_in_use(const djir_client_t *c, uint16_t seq)
@@ -130,56 +134,48 @@ int djir_client_send(djir_client_t *c, uint8_t cmd_set, uint8_t cmd_id, const ui
     return (int)p.seq;
 }
 
+int djir_client_request(djir_client_t *c, uint8_t cmd_set, uint8_t cmd_id, const uint8_t *payload, int packed,
+                        uint32_t timeout_ms, djir_reply_fn on_reply, void *user)
+{
+    if (packed < 0) {
+        return packed; /* the pack function's error: nothing to send */
+    }
+    return djir_client_send(c, cmd_set, cmd_id, payload, (size_t)packed, DJIR_CMD_TYPE_REPLY_REQUIRED, timeout_ms,
+                            on_reply, user);
+}
+
 int djir_client_position_control(djir_client_t *c, const djir_position_control_t *m, uint32_t timeout_ms,
                                  djir_reply_fn on_reply, void *user)
 {
     uint8_t buf[DJIR_POSITION_CONTROL_LEN];
-    int n = djir_position_control_pack(m, buf, sizeof(buf), NULL);
-    if (n < 0) {
-        return n;
-    }
-    return djir_client_send(c, DJIR_CMD_SET_GIMBAL, DJIR_CMD_POSITION_CONTROL, buf, (size_t)n,
-                            DJIR_CMD_TYPE_REPLY_REQUIRED, timeout_ms, on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, position_control, DJIR_CMD_SET_GIMBAL, DJIR_CMD_POSITION_CONTROL, m,
+                               timeout_ms, on_reply, user);
 }
 
 int djir_client_speed_control(djir_client_t *c, const djir_speed_control_t *m, uint32_t timeout_ms,
                               djir_reply_fn on_reply, void *user)
 {
     uint8_t buf[DJIR_SPEED_CONTROL_LEN];
-    int n = djir_speed_control_pack(m, buf, sizeof(buf), NULL);
-    if (n < 0) {
-        return n;
-    }
-    return djir_client_send(c, DJIR_CMD_SET_GIMBAL, DJIR_CMD_SPEED_CONTROL, buf, (size_t)n,
-                            DJIR_CMD_TYPE_REPLY_REQUIRED, timeout_ms, on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, speed_control, DJIR_CMD_SET_GIMBAL, DJIR_CMD_SPEED_CONTROL, m, timeout_ms,
+                               on_reply, user);
 }
 
 int djir_client_get_angles(djir_client_t *c, uint8_t query, uint32_t timeout_ms, djir_reply_fn on_reply, void *user)
 {
     uint8_t buf[DJIR_GET_ANGLES_LEN];
     djir_get_angles_t m;
-    int n;
     m.query = query;
-    n = djir_get_angles_pack(&m, buf, sizeof(buf), NULL);
-    if (n < 0) {
-        return n;
-    }
-    return djir_client_send(c, DJIR_CMD_SET_GIMBAL, DJIR_CMD_GET_ANGLES, buf, (size_t)n,
-                            DJIR_CMD_TYPE_REPLY_REQUIRED, timeout_ms, on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, get_angles, DJIR_CMD_SET_GIMBAL, DJIR_CMD_GET_ANGLES, &m, timeout_ms,
+                               on_reply, user);
 }
 
 int djir_client_set_push(djir_client_t *c, uint8_t action, uint32_t timeout_ms, djir_reply_fn on_reply, void *user)
 {
     uint8_t buf[DJIR_SET_PUSH_LEN];
     djir_set_push_t m;
-    int n;
     m.action = action;
-    n = djir_set_push_pack(&m, buf, sizeof(buf), NULL);
-    if (n < 0) {
-        return n;
-    }
-    return djir_client_send(c, DJIR_CMD_SET_GIMBAL, DJIR_CMD_SET_PUSH, buf, (size_t)n, DJIR_CMD_TYPE_REPLY_REQUIRED,
-                            timeout_ms, on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, set_push, DJIR_CMD_SET_GIMBAL, DJIR_CMD_SET_PUSH, &m, timeout_ms, on_reply,
+                               user);
 }
 
 static void finish(djir_pending_t *slot, djir_reply_t *r)
@@ -237,16 +233,16 @@ void djir_client_on_frame(djir_client_t *c, uint32_t can_id, unsigned flags, con
     if (c == NULL) {
         return;
     }
-    if (can_id != c->platform.rx_id || (flags & 0x07u) != 0u || dlc > 8u || (data == NULL && dlc > 0u)) {
-        c->stats.foreign_frames++;
-        return;
-    }
     for (;;) {
-        size_t n = djir_stream_feed(&c->stream, data, dlc, &ev);
-        data += n;
-        dlc -= n;
+        /* djir_can_rx_feed decides what is ours (and counts the rest), then reassembles;
+           it is called again with the rest of the frame after each event. */
+        size_t n = djir_can_rx_feed(&c->rx, can_id, flags, data, dlc, &ev);
         if (ev.kind == DJIR_EV_NONE) {
-            break;
+            break; /* all consumed (or not ours) */
+        }
+        if (n > 0u) {
+            data += n;
+            dlc -= n;
         }
         if (ev.kind == DJIR_EV_PACKET) {
             dispatch(c, &ev.packet);

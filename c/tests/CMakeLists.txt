@@ -1,4 +1,5 @@
-# C tests (tests/test_api.c, tests/test_client.c, tests/test_internal.c, tests/test_vectors.c,
+# C tests (tests/test_api.c, tests/test_client.c, tests/test_internal.c, tests/test_regressions.c,
+# tests/test_vectors.c,
 # run by ctest in `make -C c test`). Tier 1 (test_api, test_client): black-box, public headers only. Tier 2
 # (test_internal): white-box invariants of the reassembler and table equivalence.
 # test_vectors: every vectors/*.json file, compiled in by tools/gen_vectors_header.py.
@@ -47,11 +48,14 @@ target_compile_definitions(djir_stream_lean PRIVATE DJIR_STREAM_FAST_PATHS=0
   djir_stream_reset=lean_stream_reset djir_stream_buffered=lean_stream_buffered)
 target_sources(test_internal PRIVATE $<TARGET_OBJECTS:djir_crc_small> $<TARGET_OBJECTS:djir_crc_fast>
   $<TARGET_OBJECTS:djir_crc_plain> $<TARGET_OBJECTS:djir_stream_lean>)
+# One test per fixed bug (see its header); it compiles ../src/djir_crc.c in itself, renamed.
+add_executable(test_regressions test_regressions.c)
+target_link_libraries(test_regressions PRIVATE djir)
 add_executable(test_vectors test_vectors.c msg_pack.c ${CMAKE_CURRENT_BINARY_DIR}/vectors_data.h)
 target_include_directories(test_vectors PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_vectors PRIVATE djir_decode_driver)
 
-foreach(t test_api test_client test_internal test_vectors)
+foreach(t test_api test_client test_internal test_regressions test_vectors)
   target_compile_options(${t} PRIVATE ${DJIR_TEST_WARNINGS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()

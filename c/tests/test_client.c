@@ -177,7 +177,7 @@ int main(void)
         CHECK(log.body_len == 1);
         gimbal_says(&client, (uint16_t)seq, 0x20, right, sizeof(right)); /* duplicate */
         CHECK(log.calls == 1 && client.stats.unmatched == 2);
-        CHECK(client.stats.foreign_frames > 0);
+        CHECK(client.rx.foreign_frames > 0);
         CHECK(djir_client_pending(&client) == 0);
     }
 
@@ -278,7 +278,7 @@ int main(void)
         for (i = 0; i < 100; i++) {
             djir_client_on_frame(&client, DJIR_CAN_ID_GIMBAL_TX, 0, junk, sizeof(junk));
         }
-        CHECK(client.rx_stats->bad_crc16 > 0 && pushes.calls == 1);
+        CHECK(client.rx.stream.stats.bad_crc16 > 0 && pushes.calls == 1);
     }
 
     printf("sizeof(djir_client_t) = %u bytes on this host (DJIR_CLIENT_PENDING=%d, max packet %d)\n",

@@ -3,7 +3,11 @@
  * `djir decode` (vectors/README.md):
  *
  *     djir-decode [--stats] [--max-len N] [FILE|-]
+ *
+ * Exit status: 0, or 2 for bad arguments and input that cannot be opened or read (a
+ * directory, an I/O error), as `djir decode`.
  */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,6 +64,15 @@ int main(int argc, char **argv)
     dd_init(&driver, (uint16_t)max_len, write_line, stdout);
     for (;;) {
         int c = getc(in);
+        if (c == EOF && ferror(in)) {
+            /* e.g. a directory (fopen succeeds, reading fails): exit 2 as `djir decode` does */
+            fprintf(stderr, "djir-decode: cannot read %s: %s\n", path, strerror(errno));
+            free(buf);
+            if (in != stdin) {
+                fclose(in);
+            }
+            return 2;
+        }
         if (c == EOF || c == '\n') { /* lines end at LF only; a lone CR is whitespace */
             if (c != EOF || len > 0) {
                 dd_feed_line(&driver, buf, len);

@@ -48,7 +48,7 @@ def test_quickstart(c_build: CBuild) -> None:
     res = subprocess.run([str(c_build.quickstart)], capture_output=True, text=True, timeout=30)
     assert res.returncode == 0, res.stderr
     assert res.stdout.splitlines()[:2] == [
-        "sent get_angles, SEQ 3, 3 CAN frames",
+        "sent get_angles, SEQ 4660, 3 CAN frames",
         "attitude: yaw 30.0, roll -1.5, pitch 12.0 degrees",
     ]
     assert "pending requests: 0" in res.stdout
