@@ -22,13 +22,14 @@ setup: $(STAMP)
 demo: setup
 	$(VENV)/bin/djir demo
 
-## The README's test command: lint, types, Python tests, C tests.
+## The README's test command: lint (Python and C format), types, Python tests, C tests.
 test: setup lint test-python test-c
 
 lint: setup
 	cd python && ../$(VENV)/bin/ruff check src tests tools ../examples ../bench ../docs/snippets
 	cd python && ../$(VENV)/bin/ruff format --check src tests tools ../examples ../bench ../docs/snippets
 	cd python && ../$(VENV)/bin/mypy
+	sh c/tools/format_check.sh
 
 # pytest exits 5 when it collects nothing; that fails this target like any other error.
 test-python: setup

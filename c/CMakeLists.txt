@@ -6,7 +6,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 option(DJIR_CRC_SMALL_TABLES "16-entry CRC tables (96 B instead of 1.5 KiB of const data; default on Cortex-M0/M0+/M23)" OFF)
-option(DJIR_CRC_FAST "Slicing-by-4/2 CRC tables (3.5 KiB more const data, about twice as fast; for hosts)" OFF)
+option(DJIR_CRC_FAST "Force the slicing-by-4/2 CRC tables on (3.5 KiB more const data; already the default where pointers are 64-bit, -DDJIR_CRC_FAST=0 in CFLAGS turns them off)" OFF)
 option(DJIR_BUILD_TOOLS "Build the djir-decode conformance driver" ON)
 option(DJIR_BUILD_TESTS "Build the unit and vector tests" ON)
 option(DJIR_BUILD_EXAMPLES "Build the SocketCAN and slcan examples" ON)

@@ -4,6 +4,7 @@
 #                   fuzz smoke, Cortex-M cross-compile + size report, cross-language pytest
 #   make bench      reassembler instructions/byte (callgrind), flash and RAM figures
 #   make fuzz-long  run every fuzzer for FUZZ_SECONDS (default 3600) each
+#   make format-check  clang-format check (also run by the root `make lint`); make format fixes
 
 PYTHON ?= python3
 JOBS ?= 2
@@ -16,7 +17,7 @@ FUZZ_SECONDS ?= 3600
 SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 
 .PHONY: all build unit warnings sanitize fuzz-build fuzz-smoke fuzz-long cross size-check examples \
-        pytest test bench clean
+        pytest test bench clean format format-check
 
 all: build
 
@@ -86,6 +87,15 @@ test: warnings unit sanitize fuzz-smoke cross pytest
 
 bench: build
 	$(PYTHON) tools/bench.py
+
+## clang-format (.clang-format at the repository root); tools/format_pending.txt lists the
+## files not formatted yet.
+format-check:
+	sh tools/format_check.sh
+
+format:
+	clang-format -i --style=file $$(find src include tests tools examples fuzz -name '*.[ch]' | \
+	  grep -vxF -f tools/format_pending.txt)
 
 clean:
 	rm -rf $(BUILD)

@@ -68,9 +68,12 @@ static int slcan_send(void *ctx, uint32_t id, const uint8_t *data, uint8_t len)
 
 static int hexval(char c)
 {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    if (c >= '0' && c <= '9')
+        return c - '0';
+    if (c >= 'a' && c <= 'f')
+        return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F')
+        return c - 'A' + 10;
     return -1;
 }
 
@@ -90,21 +93,25 @@ static int parse_line(const char *l, size_t n, uint32_t *id, unsigned *flags, ui
     *id = 0;
     for (i = 0; i < idlen; i++) {
         int v = hexval(l[1 + i]);
-        if (v < 0) return 0;
+        if (v < 0)
+            return 0;
         *id = *id * 16u + (uint32_t)v;
     }
     len = hexval(l[1 + idlen]);
-    if (len < 0 || len > 8) return 0;
+    if (len < 0 || len > 8)
+        return 0;
     *flags = (idlen == 8 ? DJIR_CAN_FLAG_EXTENDED : 0u) | ((l[0] == 'r' || l[0] == 'R') ? DJIR_CAN_FLAG_REMOTE : 0u);
     *dlc = (size_t)len;
     if ((*flags & DJIR_CAN_FLAG_REMOTE) != 0u) {
         return 1;
     }
-    if (n < 2 + idlen + 2u * (size_t)len) return 0;
+    if (n < 2 + idlen + 2u * (size_t)len)
+        return 0;
     for (i = 0; i < (size_t)len; i++) {
         int hi = hexval(l[2 + idlen + 2 * i]);
         int lo = hexval(l[3 + idlen + 2 * i]);
-        if (hi < 0 || lo < 0) return 0;
+        if (hi < 0 || lo < 0)
+            return 0;
         data[i] = (uint8_t)(hi * 16 + lo);
     }
     return 1;
@@ -162,8 +169,10 @@ static int command(slcan_t *s, const char *cmd)
         p.fd = s->fd;
         p.events = POLLIN;
         if (poll(&p, 1, 50) > 0 && read(s->fd, &c, 1) == 1) {
-            if (c == '\r') return 0;
-            if (c == '\a') return -1;
+            if (c == '\r')
+                return 0;
+            if (c == '\a')
+                return -1;
         }
     }
     return -1;

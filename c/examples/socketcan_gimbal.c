@@ -63,7 +63,8 @@ static int can_recv(void *ctx, uint32_t *id, unsigned *flags, uint8_t *data, siz
         return -1;
     }
     *flags = ((f.can_id & CAN_EFF_FLAG) ? DJIR_CAN_FLAG_EXTENDED : 0u) |
-             ((f.can_id & CAN_RTR_FLAG) ? DJIR_CAN_FLAG_REMOTE : 0u) | ((f.can_id & CAN_ERR_FLAG) ? DJIR_CAN_FLAG_ERROR : 0u);
+             ((f.can_id & CAN_RTR_FLAG) ? DJIR_CAN_FLAG_REMOTE : 0u) |
+             ((f.can_id & CAN_ERR_FLAG) ? DJIR_CAN_FLAG_ERROR : 0u);
     *id = f.can_id & ((f.can_id & CAN_EFF_FLAG) ? CAN_EFF_MASK : CAN_SFF_MASK);
     *dlc = f.can_dlc > 8 ? 8u : f.can_dlc;
     memcpy(data, f.data, *dlc);
@@ -96,7 +97,8 @@ int main(int argc, char **argv)
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         if (errno == EAFNOSUPPORT || errno == EPROTONOSUPPORT || errno == EPERM || errno == EACCES) {
-            fprintf(stderr, "skip: AF_CAN is not available here (%s); SocketCAN needs a Linux kernel with can/can-raw\n",
+            fprintf(stderr,
+                    "skip: AF_CAN is not available here (%s); SocketCAN needs a Linux kernel with can/can-raw\n",
                     strerror(errno));
             return 77;
         }
@@ -106,8 +108,8 @@ int main(int argc, char **argv)
     memset(&ifr, 0, sizeof(ifr));
     strncpy(ifr.ifr_name, argv[1], IFNAMSIZ - 1);
     if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
-        fprintf(stderr, "error: no CAN interface %s: %s (try: ip link set %s up type can bitrate 1000000)\n",
-                argv[1], strerror(errno), argv[1]);
+        fprintf(stderr, "error: no CAN interface %s: %s (try: ip link set %s up type can bitrate 1000000)\n", argv[1],
+                strerror(errno), argv[1]);
         close(fd);
         return 1;
     }

@@ -82,14 +82,14 @@ typedef struct djir_platform {
 
 /** What a reply callback receives. */
 typedef struct djir_reply {
-    int status;           /**< DJIR_OK (a reply), DJIR_E_TIMEOUT or DJIR_E_CANCELLED */
+    int status; /**< DJIR_OK (a reply), DJIR_E_TIMEOUT or DJIR_E_CANCELLED */
     uint16_t seq;
-    uint8_t cmd_set;      /**< of the request */
+    uint8_t cmd_set; /**< of the request */
     uint8_t cmd_id;
-    uint8_t legacy;       /**< 1: the reply used the legacy layout (body only) */
-    uint8_t return_code;  /**< body[0] (0 when status is not DJIR_OK) */
-    const uint8_t *body;  /**< reply body starting with the return code; NULL unless DJIR_OK */
-    size_t body_len;      /**< unpack it with the matching djir_*_reply_unpack */
+    uint8_t legacy;      /**< 1: the reply used the legacy layout (body only) */
+    uint8_t return_code; /**< body[0] (0 when status is not DJIR_OK) */
+    const uint8_t *body; /**< reply body starting with the return code; NULL unless DJIR_OK */
+    size_t body_len;     /**< unpack it with the matching djir_*_reply_unpack */
 } djir_reply_t;
 
 typedef void (*djir_reply_fn)(void *user, const djir_reply_t *reply);
@@ -99,12 +99,12 @@ typedef void (*djir_reply_fn)(void *user, const djir_reply_t *reply);
 typedef void (*djir_push_fn)(void *user, uint8_t cmd_set, uint8_t cmd_id, const uint8_t *payload, size_t len);
 
 typedef struct djir_client_stats {
-    uint32_t replies;         /**< replies matched to a pending request */
-    uint32_t unmatched;       /**< replies with no pending request (late, duplicate, foreign) */
-    uint32_t pushes;          /**< pushes / gimbal-side commands delivered */
-    uint32_t timeouts;        /**< requests that timed out */
-    uint32_t send_errors;     /**< sends refused by the platform */
-    uint32_t undecodable;     /**< well-framed packets too short or encrypted */
+    uint32_t replies;     /**< replies matched to a pending request */
+    uint32_t unmatched;   /**< replies with no pending request (late, duplicate, foreign) */
+    uint32_t pushes;      /**< pushes / gimbal-side commands delivered */
+    uint32_t timeouts;    /**< requests that timed out */
+    uint32_t send_errors; /**< sends refused by the platform */
+    uint32_t undecodable; /**< well-framed packets too short or encrypted */
 } djir_client_stats_t;
 
 typedef struct djir_pending {
@@ -176,8 +176,8 @@ int djir_client_request(djir_client_t *c, uint8_t cmd_set, uint8_t cmd_id, const
  *
  * The pack function's parameter type checks m's type. `buf` must be an array (sizeof).
  */
-#define DJIR_CLIENT_REQUEST(c, buf, name, cmd_set, cmd_id, m, timeout_ms, on_reply, user)                             \
-    djir_client_request((c), (cmd_set), (cmd_id), (buf), djir_##name##_pack((m), (buf), sizeof(buf), NULL),           \
+#define DJIR_CLIENT_REQUEST(c, buf, name, cmd_set, cmd_id, m, timeout_ms, on_reply, user)                              \
+    djir_client_request((c), (cmd_set), (cmd_id), (buf), djir_##name##_pack((m), (buf), sizeof(buf), NULL),            \
                         (timeout_ms), (on_reply), (user))
 
 /* Shorthands for the four most common requests (kept for source compatibility; each is
@@ -189,8 +189,7 @@ int djir_client_position_control(djir_client_t *c, const djir_position_control_t
 int djir_client_speed_control(djir_client_t *c, const djir_speed_control_t *m, uint32_t timeout_ms,
                               djir_reply_fn on_reply, void *user);
 /** 0E/02 (unpack the body with djir_angles_reply_unpack). */
-int djir_client_get_angles(djir_client_t *c, uint8_t query, uint32_t timeout_ms, djir_reply_fn on_reply,
-                           void *user);
+int djir_client_get_angles(djir_client_t *c, uint8_t query, uint32_t timeout_ms, djir_reply_fn on_reply, void *user);
 /** 0E/07. */
 int djir_client_set_push(djir_client_t *c, uint8_t action, uint32_t timeout_ms, djir_reply_fn on_reply, void *user);
 

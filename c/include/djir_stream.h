@@ -38,13 +38,13 @@ extern "C" {
 
 /** What a feed or flush call produced. */
 typedef enum djir_event_kind {
-    DJIR_EV_NONE = 0,    /**< nothing: all input consumed (feed) or nothing left (flush) */
-    DJIR_EV_PACKET,      /**< ev.packet is a packet whose CRC16 and CRC32 verified */
-    DJIR_EV_SKIPPED,     /**< a run of ev.nbytes non-SOF bytes ended */
-    DJIR_EV_BAD_LENGTH,  /**< an SOF with an impossible length field was dropped */
-    DJIR_EV_BAD_CRC16,   /**< an SOF whose header CRC16 failed was dropped */
-    DJIR_EV_BAD_CRC32,   /**< an SOF whose packet CRC32 failed was dropped */
-    DJIR_EV_TRUNCATED    /**< flush only: an incomplete candidate of ev.nbytes was dropped */
+    DJIR_EV_NONE = 0,   /**< nothing: all input consumed (feed) or nothing left (flush) */
+    DJIR_EV_PACKET,     /**< ev.packet is a packet whose CRC16 and CRC32 verified */
+    DJIR_EV_SKIPPED,    /**< a run of ev.nbytes non-SOF bytes ended */
+    DJIR_EV_BAD_LENGTH, /**< an SOF with an impossible length field was dropped */
+    DJIR_EV_BAD_CRC16,  /**< an SOF whose header CRC16 failed was dropped */
+    DJIR_EV_BAD_CRC32,  /**< an SOF whose packet CRC32 failed was dropped */
+    DJIR_EV_TRUNCATED   /**< flush only: an incomplete candidate of ev.nbytes was dropped */
 } djir_event_kind_t;
 
 /** One event. For DJIR_EV_PACKET, packet.data points into the reassembler's buffer or
@@ -69,13 +69,13 @@ typedef struct djir_stream_stats {
 
 /** Reassembler state. Treat as opaque; the caller owns it and its buffer. */
 typedef struct djir_stream {
-    uint8_t *buf;          /**< caller's buffer of max_len bytes */
-    uint16_t max_len;      /**< longest packet accepted, 17..1023 */
-    uint16_t head;         /**< start of buffered bytes */
-    uint16_t tail;         /**< end of buffered bytes */
-    uint16_t need;         /**< buffered bytes at which the next decision falls (0: rescan) */
-    uint8_t header_ok;     /**< candidate at head passed its CRC16 */
-    uint32_t skip_run;     /**< non-SOF bytes discarded, not yet reported */
+    uint8_t *buf;      /**< caller's buffer of max_len bytes */
+    uint16_t max_len;  /**< longest packet accepted, 17..1023 */
+    uint16_t head;     /**< start of buffered bytes */
+    uint16_t tail;     /**< end of buffered bytes */
+    uint16_t need;     /**< buffered bytes at which the next decision falls (0: rescan) */
+    uint8_t header_ok; /**< candidate at head passed its CRC16 */
+    uint32_t skip_run; /**< non-SOF bytes discarded, not yet reported */
     djir_stream_stats_t stats;
 } djir_stream_t;
 

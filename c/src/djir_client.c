@@ -148,8 +148,8 @@ int djir_client_position_control(djir_client_t *c, const djir_position_control_t
                                  djir_reply_fn on_reply, void *user)
 {
     uint8_t buf[DJIR_POSITION_CONTROL_LEN];
-    return DJIR_CLIENT_REQUEST(c, buf, position_control, DJIR_CMD_SET_GIMBAL, DJIR_CMD_POSITION_CONTROL, m,
-                               timeout_ms, on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, position_control, DJIR_CMD_SET_GIMBAL, DJIR_CMD_POSITION_CONTROL, m, timeout_ms,
+                               on_reply, user);
 }
 
 int djir_client_speed_control(djir_client_t *c, const djir_speed_control_t *m, uint32_t timeout_ms,
@@ -165,8 +165,8 @@ int djir_client_get_angles(djir_client_t *c, uint8_t query, uint32_t timeout_ms,
     uint8_t buf[DJIR_GET_ANGLES_LEN];
     djir_get_angles_t m;
     m.query = query;
-    return DJIR_CLIENT_REQUEST(c, buf, get_angles, DJIR_CMD_SET_GIMBAL, DJIR_CMD_GET_ANGLES, &m, timeout_ms,
-                               on_reply, user);
+    return DJIR_CLIENT_REQUEST(c, buf, get_angles, DJIR_CMD_SET_GIMBAL, DJIR_CMD_GET_ANGLES, &m, timeout_ms, on_reply,
+                               user);
 }
 
 int djir_client_set_push(djir_client_t *c, uint8_t action, uint32_t timeout_ms, djir_reply_fn on_reply, void *user)

@@ -7,6 +7,8 @@
 #if DJIR_CRC_SMALL_TABLES
 
 /* Nibble tables: entry i is the CRC register change for the 4 low bits i. */
+/* Tables keep their rows (clang-format would reflow them). */
+/* clang-format off */
 static const uint16_t crc16_table[16] = {
     0x0000u, 0xCC01u, 0xD801u, 0x1400u, 0xF001u, 0x3C00u, 0x2800u, 0xE401u,
     0xA001u, 0x6C00u, 0x7800u, 0xB401u, 0x5000u, 0x9C01u, 0x8801u, 0x4400u
@@ -17,6 +19,7 @@ static const uint32_t crc32_table[16] = {
     0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
     0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu
 };
+/* clang-format on */
 
 uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len)
 {
@@ -43,6 +46,7 @@ uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
 
 #else
 
+/* clang-format off */
 static const uint16_t crc16_table[256] = {
     0x0000u, 0xC0C1u, 0xC181u, 0x0140u, 0xC301u, 0x03C0u, 0x0280u, 0xC241u,
     0xC601u, 0x06C0u, 0x0780u, 0xC741u, 0x0500u, 0xC5C1u, 0xC481u, 0x0440u,
@@ -77,7 +81,9 @@ static const uint16_t crc16_table[256] = {
     0x4400u, 0x84C1u, 0x8581u, 0x4540u, 0x8701u, 0x47C0u, 0x4680u, 0x8641u,
     0x8201u, 0x42C0u, 0x4380u, 0x8341u, 0x4100u, 0x81C1u, 0x8081u, 0x4040u
 };
+/* clang-format on */
 #if !(defined(DJIR_CRC_FAST) && DJIR_CRC_FAST) /* the fast build uses crc32_slice[0], the same table */
+/* clang-format off */
 static const uint32_t crc32_table[256] = {
     0x00000000u, 0x77073096u, 0xEE0E612Cu, 0x990951BAu, 0x076DC419u, 0x706AF48Fu,
     0xE963A535u, 0x9E6495A3u, 0x0EDB8832u, 0x79DCB8A4u, 0xE0D5E91Eu, 0x97D2D988u,
@@ -123,6 +129,7 @@ static const uint32_t crc32_table[256] = {
     0x54DE5729u, 0x23D967BFu, 0xB3667A2Eu, 0xC4614AB8u, 0x5D681B02u, 0x2A6F2B94u,
     0xB40BBE37u, 0xC30C8EA1u, 0x5A05DF1Bu, 0x2D02EF8Du
 };
+/* clang-format on */
 #endif
 
 #if defined(DJIR_CRC_FAST) && DJIR_CRC_FAST
@@ -140,6 +147,7 @@ static uint32_t load_le32(const uint8_t *p)
 }
 
 /* Slicing-by-2 for the CRC16 (512 more bytes of tables). */
+/* clang-format off */
 static const uint16_t crc16_slice1[256] = {
         0x0000u, 0x9001u, 0x6001u, 0xF000u, 0xC002u, 0x5003u, 0xA003u, 0x3002u,
         0xC007u, 0x5006u, 0xA006u, 0x3007u, 0x0005u, 0x9004u, 0x6004u, 0xF005u,
@@ -174,6 +182,7 @@ static const uint16_t crc16_slice1[256] = {
         0x0044u, 0x9045u, 0x6045u, 0xF044u, 0xC046u, 0x5047u, 0xA047u, 0x3046u,
         0xC043u, 0x5042u, 0xA042u, 0x3043u, 0x0041u, 0x9040u, 0x6040u, 0xF041u
 };
+/* clang-format on */
 
 uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len)
 {
@@ -200,6 +209,7 @@ uint16_t djir_crc16_update(uint16_t crc, const uint8_t *data, size_t len)
 
 #if defined(DJIR_CRC_FAST) && DJIR_CRC_FAST
 /* Slicing-by-4 (3 KiB more const data: slice 0 is the byte table): four bytes per step, about twice as fast. */
+/* clang-format off */
 static const uint32_t crc32_slice[4][256] = {
     {
         0x00000000u, 0x77073096u, 0xEE0E612Cu, 0x990951BAu, 0x076DC419u, 0x706AF48Fu,
@@ -382,16 +392,25 @@ static const uint32_t crc32_slice[4][256] = {
         0xCCB0A91Fu, 0x740CCE7Au, 0x66B96194u, 0xDE0506F1u
     }
 };
+/* clang-format on */
 
 uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
 {
     size_t i = 0;
-    size_t n4 = len & ~(size_t)3u;
-    for (; i < n4; i += 4u) {
-        crc ^= load_le32(data + i);
-        crc = crc32_slice[3][crc & 0xFFu] ^ crc32_slice[2][(crc >> 8) & 0xFFu] ^ crc32_slice[1][(crc >> 16) & 0xFFu] ^
-              crc32_slice[0][crc >> 24];
+    size_t n8 = len & ~(size_t)7u;
+#define SLICE4(at)                                                                                                     \
+    crc ^= load_le32(data + (at));                                                                                     \
+    crc = crc32_slice[3][crc & 0xFFu] ^ crc32_slice[2][(crc >> 8) & 0xFFu] ^ crc32_slice[1][(crc >> 16) & 0xFFu] ^     \
+          crc32_slice[0][crc >> 24]
+    for (; i < n8; i += 8u) { /* two slices per loop step */
+        SLICE4(i);
+        SLICE4(i + 4u);
     }
+    if ((len & 4u) != 0u) {
+        SLICE4(i);
+        i += 4u;
+    }
+#undef SLICE4
     switch (len & 3u) { /* the last 0..3 bytes, unrolled */
     case 3u:
         crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i++]) & 0xFFu];
@@ -399,11 +418,8 @@ uint32_t djir_crc32_update(uint32_t crc, const uint8_t *data, size_t len)
     case 2u:
         crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i++]) & 0xFFu];
         /* fall through */
-    case 1u:
-        crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i]) & 0xFFu];
-        break;
-    default:
-        break;
+    case 1u: crc = (crc >> 8) ^ crc32_slice[0][(crc ^ data[i]) & 0xFFu]; break;
+    default: break;
     }
     return crc;
 }

@@ -94,9 +94,7 @@ static DJIR_HOT_INLINE void emit(djir_stream_t *s, const uint8_t *b, unsigned le
     ev->packet.cmd_type = b[3];
     ev->packet.enc = b[4];
     ev->packet.version = (uint8_t)(b[2] >> 2);
-    ev->packet.reserved[0] = b[5];
-    ev->packet.reserved[1] = b[6];
-    ev->packet.reserved[2] = b[7];
+    memcpy(ev->packet.reserved, b + 5, sizeof(ev->packet.reserved));
 }
 
 /*

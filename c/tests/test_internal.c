@@ -130,10 +130,7 @@ static void run_impl(const impl_t *impl, events_t *e, uint16_t max_len, int chun
     memset(e, 0, sizeof(*e));
     impl->init(&s, buf, max_len);
     while (off < corpus_len) {
-        size_t c = chunking == 0   ? corpus_len
-                   : chunking == 1 ? 8
-                   : chunking == 2 ? 1 + rnd() % 64
-                                   : 1 + rnd() % 8;
+        size_t c = chunking == 0 ? corpus_len : chunking == 1 ? 8 : chunking == 2 ? 1 + rnd() % 64 : 1 + rnd() % 8;
         const uint8_t *p = corpus + off;
         size_t left;
         if (c > corpus_len - off) {

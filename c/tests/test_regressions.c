@@ -172,12 +172,9 @@ static void test_first_seq_is_the_callers_and_clamped(void)
         uint16_t given, first, second;
     } cases[] = {
         {0x0000u, 0x0003u, 0x0004u}, /* 0: the old start, so existing code behaves the same */
-        {0x0002u, 0x0003u, 0x0004u},
-        {0x0003u, 0x0003u, 0x0004u},
-        {0x1234u, 0x1234u, 0x1235u},
-        {0xFFFDu, 0xFFFDu, 0x0003u}, /* wraps from the top of the range to its bottom */
-        {0xFFFEu, 0xFFFDu, 0x0003u},
-        {0xFFFFu, 0xFFFDu, 0x0003u},
+        {0x0002u, 0x0003u, 0x0004u}, {0x0003u, 0x0003u, 0x0004u},
+        {0x1234u, 0x1234u, 0x1235u}, {0xFFFDu, 0xFFFDu, 0x0003u}, /* wraps from the top of the range to its bottom */
+        {0xFFFEu, 0xFFFDu, 0x0003u}, {0xFFFFu, 0xFFFDu, 0x0003u},
     };
     size_t i;
     for (i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
@@ -270,7 +267,7 @@ static void test_client_receives_through_the_can_layer(void)
     seq = djir_client_get_angles(&c, DJIR_ANGLE_QUERY_ATTITUDE, 100, on_reply, &g);
     CHECK(seq > 0);
     /* not ours: each counted once in rx.foreign_frames, nothing reaches the reassembler */
-    djir_client_on_frame(&c, 0x426u, 0, junk, 8);                                      /* other ID */
+    djir_client_on_frame(&c, 0x426u, 0, junk, 8);                                     /* other ID */
     djir_client_on_frame(&c, DJIR_CAN_ID_GIMBAL_TX, DJIR_CAN_FLAG_EXTENDED, junk, 8); /* 29-bit */
     djir_client_on_frame(&c, DJIR_CAN_ID_GIMBAL_TX, DJIR_CAN_FLAG_REMOTE, junk, 0);   /* RTR */
     djir_client_on_frame(&c, DJIR_CAN_ID_GIMBAL_TX, DJIR_CAN_FLAG_ERROR, junk, 8);    /* error */
@@ -373,8 +370,7 @@ static void test_reassembler_fast_paths(void)
             int n = feed_all(&s, two + off, len, seqs + got, 4 - got);
             got += n;
         }
-        CHECK_MSG(got == 2 && seqs[0] == 0x0202u && seqs[1] == 0x0303u, "%u-byte chunks: %d packets", (unsigned)k,
-                  got);
+        CHECK_MSG(got == 2 && seqs[0] == 0x0202u && seqs[1] == 0x0303u, "%u-byte chunks: %d packets", (unsigned)k, got);
         CHECK(s.stats.skipped_bytes == 0 && djir_stream_buffered(&s) == 0);
     }
 }

@@ -9,24 +9,24 @@
 static int t_checks;
 static int t_failures;
 
-#define CHECK(cond)                                                                                            \
-    do {                                                                                                       \
-        t_checks++;                                                                                            \
-        if (!(cond)) {                                                                                         \
-            t_failures++;                                                                                      \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                           \
-        }                                                                                                      \
+#define CHECK(cond)                                                                                                    \
+    do {                                                                                                               \
+        t_checks++;                                                                                                    \
+        if (!(cond)) {                                                                                                 \
+            t_failures++;                                                                                              \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);                                   \
+        }                                                                                                              \
     } while (0)
 
-#define CHECK_MSG(cond, ...)                                                                                   \
-    do {                                                                                                       \
-        t_checks++;                                                                                            \
-        if (!(cond)) {                                                                                         \
-            t_failures++;                                                                                      \
-            fprintf(stderr, "%s:%d: CHECK failed: %s: ", __FILE__, __LINE__, #cond);                           \
-            fprintf(stderr, __VA_ARGS__);                                                                      \
-            fputc('\n', stderr);                                                                               \
-        }                                                                                                      \
+#define CHECK_MSG(cond, ...)                                                                                           \
+    do {                                                                                                               \
+        t_checks++;                                                                                                    \
+        if (!(cond)) {                                                                                                 \
+            t_failures++;                                                                                              \
+            fprintf(stderr, "%s:%d: CHECK failed: %s: ", __FILE__, __LINE__, #cond);                                   \
+            fprintf(stderr, __VA_ARGS__);                                                                              \
+            fputc('\n', stderr);                                                                                       \
+        }                                                                                                              \
     } while (0)
 
 static inline int t_finish(const char *name)

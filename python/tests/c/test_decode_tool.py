@@ -13,7 +13,6 @@ from pathlib import Path
 
 from .conftest import CBuild
 
-
 DJIR = Path(sys.executable).parent / "djir"  # the console script installed next to the interpreter
 
 
