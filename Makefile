@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: all setup demo test test-python lint test-c vectors bench clean
+.PHONY: all setup demo test test-python lint test-c vectors gen bench clean
 
 all: test
 
@@ -37,6 +37,11 @@ test-python: setup
 ## C library: build, vectors, sanitizers, fuzz smoke, cross-compile (see c/README.md).
 test-c:
 	@if [ -f c/CMakeLists.txt ]; then $(MAKE) -C c test PYTHON=$(abspath $(PY)); else echo "c/: no C library yet"; fi
+
+## Regenerate the code and tables derived from the declaration (python/src/djir/protocol/spec.py);
+## python/tests/protocol/test_declaration.py fails while a generated file is stale.
+gen: setup
+	$(PY) python/tools/codegen.py
 
 ## Regenerate vectors/*.json from the Python reference (review the diff, then commit).
 vectors: setup

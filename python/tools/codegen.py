@@ -24,12 +24,14 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 SPEC_PATH = ROOT / "python" / "src" / "djir" / "protocol" / "spec.py"
 
 
@@ -477,9 +479,57 @@ def _enum_module(enum: str) -> str:
 
 # --- the file list ------------------------------------------------------------------------
 
+import codegen_c as C  # noqa: E402
+
+C.init(S)
+C.STAMP = STAMP
+
+#: Whole generated files.
 TARGETS: dict[str, Callable[[], str]] = {
     "python/src/djir/protocol/commands/_generated.py": gen_python,
+    "tools/wireshark/djir_fields.lua": C.gen_lua,
 }
+
+#: Generated regions of hand-written files: (path, region name) -> text between the
+#: ``<codegen:NAME>`` and ``</codegen:NAME>`` marker lines.
+REGIONS: dict[tuple[str, str], Callable[[], str]] = {
+    ("c/include/djir_commands.h", "macros"): C.gen_h_macros,
+    ("c/include/djir_commands.h", "structs"): C.gen_h_structs,
+    ("c/src/djir_commands.c", "codecs"): C.gen_c_codecs,
+    ("c/include/djir_message.h", "msg_type"): C.gen_msg_enum,
+    ("c/include/djir_message.h", "msg_union"): C.gen_msg_union,
+    ("c/src/djir_message.c", "registry"): C.gen_registry_tables,
+    ("c/src/djir_message.c", "switches"): C.gen_decode_switches,
+    ("c/tools/decode_driver.c", "names"): C.gen_name_tables,
+    ("c/tools/decode_driver.c", "render"): C.gen_render_cases,
+    ("c/tests/msg_pack.c", "cases"): C.gen_msg_pack_cases,
+    ("c/fuzz/fuzz_unpack.c", "ids"): C.gen_fuzz_ids,
+    ("c/tools/gen_vectors_header.py", "tables"): C.gen_vector_tables,
+    ("vectors/README.md", "registry"): C.gen_readme_table,
+}
+
+_C_FILES = (".c", ".h")
+
+
+def _region_body(path: str, text: str) -> str:
+    """C regions are fenced from clang-format, so formatting the file keeps them as generated."""
+    if path.endswith(_C_FILES):
+        return f"/* clang-format off */\n{text}\n/* clang-format on */\n"
+    return text + "\n"
+
+
+def apply_regions(path: str, current: str) -> str:
+    out = current
+    for (p, name), fn in REGIONS.items():
+        if p != path:
+            continue
+        begin = re.compile(rf"^.*<codegen:{name}>.*\n", re.M)
+        end = re.compile(rf"^.*</codegen:{name}>.*$", re.M)
+        b, e = begin.search(out), end.search(out)
+        if b is None or e is None or e.start() < b.end():
+            raise SystemExit(f"{path}: no <codegen:{name}> ... </codegen:{name}> markers")
+        out = out[: b.end()] + _region_body(path, fn()) + out[e.start() :]
+    return out
 
 
 def _format_python(text: str) -> str:
@@ -492,8 +542,11 @@ def _format_python(text: str) -> str:
     return r.stdout
 
 
-def render(path: str) -> str:
-    text = TARGETS[path]()
+def render(path: str, root: Path) -> str:
+    if path in TARGETS:
+        text = TARGETS[path]()
+    else:
+        text = apply_regions(path, (root / path).read_text())
     if path.endswith(".py"):
         text = _format_python(text)
     return text
@@ -505,9 +558,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--root", type=Path, default=ROOT, help="the tree whose files to write or check")
     args = ap.parse_args(argv)
     stale = []
-    for path in TARGETS:
-        want = render(path)
+    paths = list(TARGETS) + sorted({p for p, _ in REGIONS})
+    for path in paths:
         target = args.root / path
+        if path not in TARGETS and not target.exists():
+            stale.append(path)
+            continue
+        want = render(path, args.root)
         have = target.read_text() if target.exists() else None
         if have == want:
             continue

@@ -112,6 +112,8 @@ class Field:
     default: int | str | None = 0
     #: ``"version"``: a uint32 0xAABBCCDD printed ``"AA.BB.CC.DD"`` in JSON.
     fmt: str | None = None
+    #: C's pack writes the default (the layout's sub-command) whatever the struct holds.
+    c_fixed: bool = False
     firmware: tuple[FirmwareRange, ...] = ()
     doc: str = ""
 
@@ -223,7 +225,8 @@ class MessageSpec:
         return self.kind != "command"
 
 
-_FIXED_SPECIALS = {"RecenterSelfieFollow", "StatusReply"}
+#: Special codecs that still have one fixed length (the C ``_LEN`` macro): 0D/00 packs 2.
+_FIXED_SPECIALS = {"RecenterSelfieFollow", "StatusReply", "CameraControl"}
 
 
 @dataclass(frozen=True, slots=True)
@@ -247,6 +250,8 @@ class CommandEntry:
     reply_decoder: str | None = None
     #: C constant of the CmdID (``DJIR_CMD_<c>``).
     c: str = ""
+    #: C union member / type of a multi-layout reply (``focus_reply``).
+    c_reply: str = ""
 
     @property
     def key(self) -> tuple[int, int]:
@@ -833,7 +838,7 @@ value = (adc - middle) / range x 15000. No reply.""",
         0x12,
         (
             _RC,
-            Field("sub_command", "u8", enum="FocusSubCommand", default="CALIBRATE"),
+            Field("sub_command", "u8", enum="FocusSubCommand", default="CALIBRATE", c_fixed=True),
             _u8("motor_type"),
             Field("result", "u8", enum="FocusResult", default="OK"),
         ),
@@ -848,7 +853,7 @@ value = (adc - middle) / range x 15000. No reply.""",
         0x12,
         (
             _RC,
-            Field("sub_command", "u8", enum="FocusSubCommand", default="GET_POSITION"),
+            Field("sub_command", "u8", enum="FocusSubCommand", default="GET_POSITION", c_fixed=True),
             _u8("motor_type"),
             Field("calibration", "u8", enum="FocusCalibrationState", default="DONE"),
             Field("position", "u32"),
@@ -1056,6 +1061,7 @@ COMMANDS: tuple[CommandEntry, ...] = (
         decoder="decode_focus_motor",
         reply_decoder="decode_focus_reply",
         c="FOCUS_MOTOR",
+        c_reply="focus_reply",
     ),
     CommandEntry(
         CAMERA,
