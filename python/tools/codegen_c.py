@@ -342,7 +342,9 @@ def _unpack_fn(m: Any) -> list[str]:
                 if b.width == 1 and b.enum is None:
                     sets.append(f"out->{b.name} = (p[{o}] & {lit(b.mask)}) != 0u;")
                 else:
-                    raw = f"p[{o}] >> {b.shift}" if b.shift + b.width == 8 else f"(p[{o}] >> {b.shift}) & {lit((1 << b.width) - 1)}"
+                    raw = f"p[{o}] >> {b.shift}"
+                    if b.shift + b.width != 8:
+                        raw = f"({raw}) & {lit((1 << b.width) - 1)}"
                     if b.enum is not None and not m.allow_unknown:
                         bad.append(f"!{snake(b.enum)}_ok((unsigned)({raw}))")
                     sets.append(f"out->{b.name} = (uint8_t)({raw});")
@@ -525,7 +527,7 @@ def gen_vector_tables() -> str:
         L.append(f"    {k!r}: {v!r},")
     L += ["}", ""]
     L += ["# command -> (C type, pack function, defaults (C statements), {field: kind})"]
-    L += ['COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {']
+    L += ["COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {"]
     variants: list[str] = []
     for e in S.COMMANDS:
         for cls in e.commands:
@@ -534,7 +536,7 @@ def gen_vector_tables() -> str:
                 continue
             if e.push:
                 continue
-            row = f"(\"djir_{m.c}_t\", \"djir_{m.c}_pack\", {_c_defaults(m)!r}, {_vector_kinds(m)!r})"
+            row = f'("djir_{m.c}_t", "djir_{m.c}_pack", {_c_defaults(m)!r}, {_vector_kinds(m)!r})'
             if len(e.commands) == 1:
                 L.append(f"    {e.name!r}: {row},")
             else:
@@ -597,7 +599,7 @@ def _md_field(f: Any, m: Any) -> str:
         return f"`{f.name}` (bit{f.shift})"
     if f.enum is not None:
         if f.const is not None:
-            return f"`{f.name}` = `{member_macro(f.enum, f.const)[len(S.enum_spec(f.enum).c_prefix):].lower()}`"
+            return f"`{f.name}` = `{member_macro(f.enum, f.const)[len(S.enum_spec(f.enum).c_prefix) :].lower()}`"
         if f.name == "return_code":
             return "`return_code`"
         vals = ", ".join(f"`{n.lower()}` 0x{v:02X}" for n, v in S.enum_spec(f.enum).values)
@@ -609,7 +611,7 @@ def _md_field(f: Any, m: Any) -> str:
     wlo, whi = S.WIRE_TYPES[f.wire][2:]
     if f.scale != 1:
         rng = "" if (lo, hi) == (wlo, whi) else f", {lo / f.scale:.1f}..{hi / f.scale:.1f}"
-        return f"`{f.name}` ({unit} {f.wire} ×0.1{rng})"
+        return f"`{f.name}` ({unit} {f.wire} \u00d70.1{rng})"
     rng = "" if (lo, hi) == (wlo, whi) else f", {lo}..{hi}"
     return f"`{f.name}` ({(unit + ' ') if unit else ''}{f.wire}{rng})"
 
@@ -637,18 +639,17 @@ def gen_readme_table() -> str:
         "| --- | --- | --- | --- | --- |",
     ]
     for e in S.COMMANDS:
-        cmds = "; ".join(
-            (f"{c}: " if len(e.commands) > 1 else "") + _md_message(S.message_spec(c)) for c in e.commands
-        )
+        cmds = "; ".join((f"{c}: " if len(e.commands) > 1 else "") + _md_message(S.message_spec(c)) for c in e.commands)
         if e.push:
             kind = " (push, no reply)"
         elif not e.replies:
             kind = " (no reply)"
         else:
             kind = ""
-        reps = "; ".join(
-            (f"{r}: " if len(e.replies) > 1 else "") + _md_message(S.message_spec(r)) for r in e.replies
-        ) or "none"
+        reps = (
+            "; ".join((f"{r}: " if len(e.replies) > 1 else "") + _md_message(S.message_spec(r)) for r in e.replies)
+            or "none"
+        )
         read = "yes" if e.read else ""
         L.append(f"| {e.cmd_set:02X}/{e.cmd_id:02X} | `{e.name}`{kind} | {cmds} | {reps} | {read} |")
     return "\n".join(L)
@@ -692,7 +693,7 @@ def gen_lua() -> str:
         L.append("    fields = {")
         for o, p in _offsets(m) if m.wire_len is not None else []:
             if isinstance(p, S.Const):
-                L.append(f"      {{name = nil, wire = \"const\", offset = {o}, size = {len(p.value)}}},")
+                L.append(f'      {{name = nil, wire = "const", offset = {o}, size = {len(p.value)}}},')
             elif isinstance(p, S.Bits):
                 bits = ", ".join(
                     f"{{name = {_lua_str(b.name)}, shift = {b.shift}, width = {b.width}"
@@ -700,7 +701,7 @@ def gen_lua() -> str:
                     + "}"
                     for b in p.bits
                 )
-                L.append(f"      {{name = {_lua_str(p.name)}, wire = \"bits\", offset = {o}, bits = {{{bits}}}}},")
+                L.append(f'      {{name = {_lua_str(p.name)}, wire = "bits", offset = {o}, bits = {{{bits}}}}},')
             else:
                 extra = ""
                 if p.scale != 1:
