@@ -109,7 +109,9 @@ int djir_stream_flush(djir_stream_t *s, djir_stream_event_t *ev);
 /** Forget any partial packet and unreported skip run; counters are kept. Cost: O(1). */
 void djir_stream_reset(djir_stream_t *s);
 
-/** Bytes held for an incomplete candidate (never more than max_len). Cost: O(1). */
+/** Bytes held: an incomplete candidate, plus input taken whole with a CAN frame that
+ *  completed a decision and not yet scanned (the next call scans it, even with no new
+ *  input); never more than max_len. Cost: O(1). */
 size_t djir_stream_buffered(const djir_stream_t *s);
 
 #ifdef __cplusplus
