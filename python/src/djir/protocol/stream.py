@@ -113,10 +113,18 @@ class Reassembler:
         return out
 
     def _feed(self, data: bytes | bytearray | memoryview) -> list[Packet | StreamError]:
-        buf = self._buf
-        buf += data
-        if len(buf) < self._need:
+        held = self._buf
+        if len(held) + len(data) < self._need:
+            held += data
             return []
+        # Work on one immutable bytes object: each packet's data is then a plain slice (one
+        # copy), the CRC32 runs over a view of it, and nothing is moved in a buffer. What is
+        # left over at the end goes back into ``held`` (at most one candidate packet).
+        if held:
+            buf = bytes(held) + data
+            held.clear()
+        else:
+            buf = data if type(data) is bytes else bytes(data)
         out: list[Packet | StreamError] = []
         n = len(buf)
         i = 0
@@ -133,6 +141,7 @@ class Reassembler:
         words = _HEADER_WORDS.unpack_from
         u32 = _U32.unpack_from
         header_ok = self._header_ok
+        add = out.append
         view = memoryview(buf)
         try:
             while i < n:
@@ -148,7 +157,7 @@ class Reassembler:
                         and _zcrc32(view[i:end], _CRC32_PRE) == _CRC32_RESIDUE
                     ):
                         if self._skip_run:
-                            out.append(StreamError("skipped", self._skip_run))
+                            add(StreamError("skipped", self._skip_run))
                             stats.skipped_bytes += self._skip_run
                             self._skip_run = 0
                         p = _new(Packet)
@@ -156,15 +165,15 @@ class Reassembler:
                             p,
                             "__dict__",
                             {
-                                "data": bytes(view[i + HEADER_LEN : end - 4]),
+                                "data": buf[i + HEADER_LEN : end - 4],
                                 "seq": seq,
                                 "cmd_type": w1 >> 8,
                                 "enc": w2 & 0xFF,
                                 "version": w1 >> 2 & 0x3F,
-                                "reserved": _RES0 if not (w2 >> 8 | w3) else bytes(view[i + 5 : i + 8]),
+                                "reserved": _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8],
                             },
                         )
-                        out.append(p)
+                        add(p)
                         packets += 1
                         i = end
                         continue
@@ -216,7 +225,7 @@ class Reassembler:
                     p,
                     "__dict__",
                     {
-                        "data": bytes(view[i + HEADER_LEN : end - 4]),
+                        "data": buf[i + HEADER_LEN : end - 4],
                         "seq": seq,
                         "cmd_type": cmd_type,
                         "enc": enc,
@@ -232,8 +241,8 @@ class Reassembler:
         self._header_ok = header_ok
         if packets:
             stats.packets += packets
-        if i:
-            del buf[:i]
+        if i < n:
+            held += buf[i:] if i else buf
         self._need = need
         return out
 
