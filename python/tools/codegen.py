@@ -187,17 +187,7 @@ def _var(name: str) -> str:
 
 def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
     n = m.wire_len
-    out = [
-        f"if len(data) != {n}:",
-        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}")',
-    ]
-    prefix = _prefix(m)
-    if m.prefix_error is not None and prefix:
-        k = len(prefix)
-        out += [
-            f"if data[:{k}] != {prefix!r}:",
-            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
-        ]
+    out: list[str] = []
     names: list[str] = []
     for i, p in enumerate(m.parts):
         if isinstance(p, S.Field):
@@ -206,10 +196,21 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
             names.append(_var(p.name))
         else:
             names.append(f"_c{i}")
-    if len(names) == 1:
-        out.append(f"({names[0]},) = {sname}.unpack(data)")
-    else:
-        out.append(f"{', '.join(names)} = {sname}.unpack(data)")
+    # The unpack checks the length (struct.error on any other), so the usual case pays no len().
+    target = f"({names[0]},)" if len(names) == 1 else ", ".join(names)
+    out += [
+        "try:",
+        f"    {target} = {sname}.unpack(data)",
+        "except struct.error:",
+        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}") from None',
+    ]
+    prefix = _prefix(m)
+    if m.prefix_error is not None and prefix:
+        k = len(prefix)
+        out += [
+            f"if data[:{k}] != {prefix!r}:",
+            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
+        ]
     conds: list[str] = []  # must hold for the fast path (else the validating path raises)
     fast: list[tuple[str, str]] = []  # attribute -> expression (fast path)
     slow: list[tuple[str, str]] = []  # attribute -> expression (validating path)

@@ -141,6 +141,7 @@ class Reassembler:
         words = _HEADER_WORDS.unpack_from
         u32 = _U32.unpack_from
         header_ok = self._header_ok
+        skip_run = self._skip_run
         add = out.append
         view = memoryview(buf)
         try:
@@ -156,10 +157,10 @@ class Reassembler:
                         and t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] == crc16
                         and _zcrc32(view[i:end], _CRC32_PRE) == _CRC32_RESIDUE
                     ):
-                        if self._skip_run:
-                            add(StreamError("skipped", self._skip_run))
-                            stats.skipped_bytes += self._skip_run
-                            self._skip_run = 0
+                        if skip_run:
+                            add(StreamError("skipped", skip_run))
+                            stats.skipped_bytes += skip_run
+                            skip_run = 0
                         p = _new(Packet)
                         _set(
                             p,
@@ -180,15 +181,15 @@ class Reassembler:
                 if buf[i] != SOF:
                     j = buf.find(_SOF_BYTES, i)
                     if j < 0:
-                        self._skip_run += n - i
+                        skip_run += n - i
                         i = n
                         break
-                    self._skip_run += j - i
+                    skip_run += j - i
                     i = j
-                if self._skip_run:
-                    out.append(StreamError("skipped", self._skip_run))
-                    stats.skipped_bytes += self._skip_run
-                    self._skip_run = 0
+                if skip_run:
+                    out.append(StreamError("skipped", skip_run))
+                    stats.skipped_bytes += skip_run
+                    skip_run = 0
                 if n - i < 3:
                     need = 3
                     break
@@ -239,6 +240,7 @@ class Reassembler:
         finally:
             view.release()
         self._header_ok = header_ok
+        self._skip_run = skip_run
         if packets:
             stats.packets += packets
         if i < n:

@@ -320,9 +320,10 @@ class PositionControl(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> PositionControl:
-        if len(data) != 8:
-            raise DecodeError(f"position_control: payload is {len(data)} bytes, expected 8")
-        v_yaw, v_roll, v_pitch, v_ctrl, v_time_for_action = _S_PositionControl.unpack(data)
+        try:
+            v_yaw, v_roll, v_pitch, v_ctrl, v_time_for_action = _S_PositionControl.unpack(data)
+        except struct.error:
+            raise DecodeError(f"position_control: payload is {len(data)} bytes, expected 8") from None
         if v_ctrl & 0xF0:
             raise DecodeError(f"position_control: ctrl 0x{v_ctrl:02x} has reserved bits 7..4 set")
         if -1800 <= v_yaw <= 1800 and -1800 <= v_roll <= 1800 and -1800 <= v_pitch <= 1800:
@@ -455,9 +456,10 @@ class SpeedControl(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> SpeedControl:
-        if len(data) != 7:
-            raise DecodeError(f"speed_control: payload is {len(data)} bytes, expected 7")
-        v_yaw_speed, v_roll_speed, v_pitch_speed, v_ctrl = _S_SpeedControl.unpack(data)
+        try:
+            v_yaw_speed, v_roll_speed, v_pitch_speed, v_ctrl = _S_SpeedControl.unpack(data)
+        except struct.error:
+            raise DecodeError(f"speed_control: payload is {len(data)} bytes, expected 7") from None
         if v_ctrl & 0x77:
             raise DecodeError(f"speed_control: ctrl 0x{v_ctrl:02x} has reserved bits set")
         if -3600 <= v_yaw_speed <= 3600 and -3600 <= v_roll_speed <= 3600 and -3600 <= v_pitch_speed <= 3600:
@@ -525,9 +527,10 @@ class GetAngles(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> GetAngles:
-        if len(data) != 1:
-            raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 1")
-        (v_query,) = _S_GetAngles.unpack(data)
+        try:
+            (v_query,) = _S_GetAngles.unpack(data)
+        except struct.error:
+            raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 1") from None
         e_query = _M_AngleQuery.get(v_query)
         if e_query is not None:
             o = _new(cls)
@@ -617,9 +620,10 @@ class AnglesReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> AnglesReply:
-        if len(data) != 8:
-            raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 8")
-        v_return_code, v_data_type, v_yaw, v_roll, v_pitch = _S_AnglesReply.unpack(data)
+        try:
+            v_return_code, v_data_type, v_yaw, v_roll, v_pitch = _S_AnglesReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 8") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -748,9 +752,12 @@ class SetAngleLimits(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> SetAngleLimits:
-        if len(data) != 7:
-            raise DecodeError(f"set_angle_limits: payload is {len(data)} bytes, expected 7")
-        v_ctrl, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = _S_SetAngleLimits.unpack(data)
+        try:
+            v_ctrl, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = _S_SetAngleLimits.unpack(
+                data
+            )
+        except struct.error:
+            raise DecodeError(f"set_angle_limits: payload is {len(data)} bytes, expected 7") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"set_angle_limits: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         if (
@@ -829,9 +836,10 @@ class GetAngleLimits(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> GetAngleLimits:
-        if len(data) != 1:
-            raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 1")
-        (v_ctrl,) = _S_GetAngleLimits.unpack(data)
+        try:
+            (v_ctrl,) = _S_GetAngleLimits.unpack(data)
+        except struct.error:
+            raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 1") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"get_angle_limits: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         o = _new(cls)
@@ -940,11 +948,12 @@ class AngleLimitsReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> AngleLimitsReply:
-        if len(data) != 7:
-            raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 7")
-        v_return_code, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = (
-            _S_AngleLimitsReply.unpack(data)
-        )
+        try:
+            v_return_code, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = (
+                _S_AngleLimitsReply.unpack(data)
+            )
+        except struct.error:
+            raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 7") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -1033,9 +1042,10 @@ class SetMotorStiffness(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> SetMotorStiffness:
-        if len(data) != 4:
-            raise DecodeError(f"set_motor_stiffness: payload is {len(data)} bytes, expected 4")
-        v_ctrl, v_pitch, v_roll, v_yaw = _S_SetMotorStiffness.unpack(data)
+        try:
+            v_ctrl, v_pitch, v_roll, v_yaw = _S_SetMotorStiffness.unpack(data)
+        except struct.error:
+            raise DecodeError(f"set_motor_stiffness: payload is {len(data)} bytes, expected 4") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"set_motor_stiffness: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         if v_pitch <= 100 and v_roll <= 100 and v_yaw <= 100:
@@ -1087,9 +1097,10 @@ class GetMotorStiffness(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> GetMotorStiffness:
-        if len(data) != 1:
-            raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 1")
-        (v_ctrl,) = _S_GetMotorStiffness.unpack(data)
+        try:
+            (v_ctrl,) = _S_GetMotorStiffness.unpack(data)
+        except struct.error:
+            raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 1") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"get_motor_stiffness: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         o = _new(cls)
@@ -1162,9 +1173,10 @@ class MotorStiffnessReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> MotorStiffnessReply:
-        if len(data) != 4:
-            raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 4")
-        v_return_code, v_pitch, v_yaw, v_roll = _S_MotorStiffnessReply.unpack(data)
+        try:
+            v_return_code, v_pitch, v_yaw, v_roll = _S_MotorStiffnessReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 4") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -1215,9 +1227,10 @@ class SetPush(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> SetPush:
-        if len(data) != 1:
-            raise DecodeError(f"set_push: payload is {len(data)} bytes, expected 1")
-        (v_action,) = _S_SetPush.unpack(data)
+        try:
+            (v_action,) = _S_SetPush.unpack(data)
+        except struct.error:
+            raise DecodeError(f"set_push: payload is {len(data)} bytes, expected 1") from None
         e_action = _M_PushAction.get(v_action)
         if e_action is not None:
             o = _new(cls)
@@ -1430,26 +1443,27 @@ class ParameterPush(Push):
 
     @classmethod
     def decode(cls, data: bytes) -> ParameterPush:
-        if len(data) != 22:
-            raise DecodeError(f"parameter_push: payload is {len(data)} bytes, expected 22")
-        (
-            v_flags,
-            v_yaw,
-            v_roll,
-            v_pitch,
-            v_joint_yaw,
-            v_joint_roll,
-            v_joint_pitch,
-            v_pitch_max,
-            v_pitch_min,
-            v_yaw_max,
-            v_yaw_min,
-            v_roll_max,
-            v_roll_min,
-            v_pitch_stiffness,
-            v_yaw_stiffness,
-            v_roll_stiffness,
-        ) = _S_ParameterPush.unpack(data)
+        try:
+            (
+                v_flags,
+                v_yaw,
+                v_roll,
+                v_pitch,
+                v_joint_yaw,
+                v_joint_roll,
+                v_joint_pitch,
+                v_pitch_max,
+                v_pitch_min,
+                v_yaw_max,
+                v_yaw_min,
+                v_roll_max,
+                v_roll_min,
+                v_pitch_stiffness,
+                v_yaw_stiffness,
+                v_roll_stiffness,
+            ) = _S_ParameterPush.unpack(data)
+        except struct.error:
+            raise DecodeError(f"parameter_push: payload is {len(data)} bytes, expected 22") from None
         o = _new(cls)
         _set(
             o,
@@ -1540,9 +1554,10 @@ class ModuleVersionReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> ModuleVersionReply:
-        if len(data) != 9:
-            raise DecodeError(f"module_version: payload is {len(data)} bytes, expected 9")
-        v_return_code, v_device_id, v_version = _S_ModuleVersionReply.unpack(data)
+        try:
+            v_return_code, v_device_id, v_version = _S_ModuleVersionReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"module_version: payload is {len(data)} bytes, expected 9") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -1639,9 +1654,10 @@ class JoystickControl(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> JoystickControl:
-        if len(data) != 7:
-            raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 7")
-        v_device_type, v_pitch_speed, v_roll_speed, v_yaw_speed = _S_JoystickControl.unpack(data)
+        try:
+            v_device_type, v_pitch_speed, v_roll_speed, v_yaw_speed = _S_JoystickControl.unpack(data)
+        except struct.error:
+            raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 7") from None
         e_device_type = _M_ControllerType.get(v_device_type)
         if (
             v_device_type == 1
@@ -1725,9 +1741,10 @@ class DialControl(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> DialControl:
-        if len(data) != 3:
-            raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 3")
-        v_device_type, v_dial_speed = _S_DialControl.unpack(data)
+        try:
+            v_device_type, v_dial_speed = _S_DialControl.unpack(data)
+        except struct.error:
+            raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 3") from None
         e_device_type = _M_ControllerType.get(v_device_type)
         if v_device_type == 2 and e_device_type is not None and -2048 <= v_dial_speed <= 2048:
             o = _new(cls)
@@ -1791,9 +1808,10 @@ class SetOperatingMode(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> SetOperatingMode:
-        if len(data) != 2:
-            raise DecodeError(f"set_operating_mode: payload is {len(data)} bytes, expected 2")
-        v_operating_mode, v_orientation = _S_SetOperatingMode.unpack(data)
+        try:
+            v_operating_mode, v_orientation = _S_SetOperatingMode.unpack(data)
+        except struct.error:
+            raise DecodeError(f"set_operating_mode: payload is {len(data)} bytes, expected 2") from None
         e_orientation = _M_Orientation.get(v_orientation)
         if v_operating_mode == 0xFE and e_orientation is not None:
             o = _new(cls)
@@ -1857,11 +1875,12 @@ class AutoTune(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> AutoTune:
-        if len(data) != 3:
-            raise DecodeError(f"auto_tune: payload is {len(data)} bytes, expected 3")
+        try:
+            _c0, v_value = _S_AutoTune.unpack(data)
+        except struct.error:
+            raise DecodeError(f"auto_tune: payload is {len(data)} bytes, expected 3") from None
         if data[:2] != b"\x00\x01":
             raise DecodeError(f"auto_tune: expected TLV id 0x00 length 1, got {data[:2].hex()}")
-        _c0, v_value = _S_AutoTune.unpack(data)
         r_tune_type = v_value >> 1
         e_tune_type = _M_AutoTuneType.get(r_tune_type)
         if e_tune_type is not None:
@@ -1931,11 +1950,12 @@ class AutoTuneStatus(Push):
 
     @classmethod
     def decode(cls, data: bytes) -> AutoTuneStatus:
-        if len(data) != 8:
-            raise DecodeError(f"auto_tune_status: payload is {len(data)} bytes, expected 8")
+        try:
+            _c0, v_status, v_progress, v_error_code = _S_AutoTuneStatus.unpack(data)
+        except struct.error:
+            raise DecodeError(f"auto_tune_status: payload is {len(data)} bytes, expected 8") from None
         if data[:2] != b"\x00\x06":
             raise DecodeError(f"auto_tune_status: expected TLV id 0x00 length 6, got {data[:2].hex()}")
-        _c0, v_status, v_progress, v_error_code = _S_AutoTuneStatus.unpack(data)
         e_status = _M_AutoTuneState.get(v_status)
         if e_status is None:
             e_status = AutoTuneState(v_status)
@@ -1988,9 +2008,10 @@ class ActiveTrack(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> ActiveTrack:
-        if len(data) != 1:
-            raise DecodeError(f"active_track: payload is {len(data)} bytes, expected 1")
-        (v_action,) = _S_ActiveTrack.unpack(data)
+        try:
+            (v_action,) = _S_ActiveTrack.unpack(data)
+        except struct.error:
+            raise DecodeError(f"active_track: payload is {len(data)} bytes, expected 1") from None
         e_action = _M_TrackAction.get(v_action)
         if e_action is not None:
             o = _new(cls)
@@ -2057,11 +2078,12 @@ class FocusSetPosition(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> FocusSetPosition:
-        if len(data) != 5:
-            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 5")
+        try:
+            v_sub_command, _c1, v_position = _S_FocusSetPosition.unpack(data)
+        except struct.error:
+            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 5") from None
         if data[:3] != b"\x01\x00\x02":
             raise DecodeError(f"focus_motor: set_position must start 010002, got {data[:3].hex()}")
-        v_sub_command, _c1, v_position = _S_FocusSetPosition.unpack(data)
         e_sub_command = _M_FocusSubCommand.get(v_sub_command)
         if v_sub_command == 1 and e_sub_command is not None and v_position <= 4095:
             o = _new(cls)
@@ -2131,11 +2153,12 @@ class FocusCalibrate(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> FocusCalibrate:
-        if len(data) != 3:
-            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 3")
+        try:
+            v_sub_command, _c1, v_operation = _S_FocusCalibrate.unpack(data)
+        except struct.error:
+            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 3") from None
         if data[:2] != b"\x02\x00":
             raise DecodeError(f"focus_motor: calibrate must start 0200, got {data[:2].hex()}")
-        v_sub_command, _c1, v_operation = _S_FocusCalibrate.unpack(data)
         e_sub_command = _M_FocusSubCommand.get(v_sub_command)
         e_operation = _M_FocusCalibration.get(v_operation)
         if v_sub_command == 2 and e_sub_command is not None and e_operation is not None:
@@ -2189,11 +2212,12 @@ class FocusGetPosition(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> FocusGetPosition:
-        if len(data) != 2:
-            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 2")
+        try:
+            v_sub_command, _c1 = _S_FocusGetPosition.unpack(data)
+        except struct.error:
+            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 2") from None
         if data[:2] != b"\x15\x00":
             raise DecodeError(f"focus_motor: get_position must be 1500, got {data[:2].hex()}")
-        v_sub_command, _c1 = _S_FocusGetPosition.unpack(data)
         e_sub_command = _M_FocusSubCommand.get(v_sub_command)
         if v_sub_command == 21 and e_sub_command is not None:
             o = _new(cls)
@@ -2275,9 +2299,10 @@ class FocusCalibrateReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> FocusCalibrateReply:
-        if len(data) != 4:
-            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 4")
-        v_return_code, v_sub_command, v_motor_type, v_result = _S_FocusCalibrateReply.unpack(data)
+        try:
+            v_return_code, v_sub_command, v_motor_type, v_result = _S_FocusCalibrateReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 4") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -2390,9 +2415,10 @@ class FocusPositionReply(Reply):
 
     @classmethod
     def decode(cls, data: bytes) -> FocusPositionReply:
-        if len(data) != 8:
-            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 8")
-        v_return_code, v_sub_command, v_motor_type, v_calibration, v_position = _S_FocusPositionReply.unpack(data)
+        try:
+            v_return_code, v_sub_command, v_motor_type, v_calibration, v_position = _S_FocusPositionReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 8") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
@@ -2459,9 +2485,10 @@ class GetCameraStatus(Command):
 
     @classmethod
     def decode(cls, data: bytes) -> GetCameraStatus:
-        if len(data) != 1:
-            raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 1")
-        (v_query,) = _S_GetCameraStatus.unpack(data)
+        try:
+            (v_query,) = _S_GetCameraStatus.unpack(data)
+        except struct.error:
+            raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 1") from None
         e_query = _M_CameraStatusQuery.get(v_query)
         if e_query is not None:
             o = _new(cls)
@@ -2525,9 +2552,10 @@ class CameraStatusReply(Reply, CameraStatusReplyMixin):
 
     @classmethod
     def decode(cls, data: bytes) -> CameraStatusReply:
-        if len(data) != 2:
-            raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 2")
-        v_return_code, v_status = _S_CameraStatusReply.unpack(data)
+        try:
+            v_return_code, v_status = _S_CameraStatusReply.unpack(data)
+        except struct.error:
+            raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 2") from None
         e_return_code = _M_ReturnCode.get(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
