@@ -461,7 +461,6 @@ def gen_python() -> str:
         row += (c.push, c.read, c.decoder, c.reply_decoder)
         L.append(f"    {row!r},")
     L += [")"]
-    names.append("REGISTRY_ROWS")
     L += ["", "__all__ = ["] + [f'    "{n}",' for n in names] + ["]", ""]
     # Drop doubled blank lines after class bodies (ruff format's layout: two between top-level).
     text = "\n".join(L)
@@ -509,6 +508,28 @@ REGIONS: dict[tuple[str, str], Callable[[], str]] = {
     ("vectors/README.md", "registry"): C.gen_readme_table,
 }
 
+
+def generated_names(module: str | None = None) -> list[str]:
+    """Public names of _generated.py, optionally only those a module re-exports."""
+    out = [e.name for e in S.ENUMS if e.python is None and module in (None, _enum_module(e.name))]
+    out += [m.cls for m in S.MESSAGES if m.special is None and module in (None, m.module)]
+    return sorted(out, key=str.lower)
+
+
+def _py_imports(module: str | None) -> Callable[[], str]:
+    return lambda: "from ._generated import (\n" + "".join(f"    {n},\n" for n in generated_names(module)) + ")"
+
+
+def _py_all(module: str | None) -> Callable[[], str]:
+    return lambda: "\n".join(f'    "{n}",' for n in generated_names(module))
+
+
+_PKG = "python/src/djir/protocol/commands/"
+_HOMES = ((None, "__init__.py"), ("gimbal", "gimbal.py"), ("camera", "camera.py"), ("user_params", "user_params.py"))
+for _mod, _path in _HOMES:
+    REGIONS[(_PKG + _path, "imports")] = _py_imports(_mod)
+    REGIONS[(_PKG + _path, "all")] = _py_all(_mod)
+
 _C_FILES = (".c", ".h")
 
 
@@ -538,8 +559,11 @@ def _format_python(text: str) -> str:
     import subprocess
 
     ruff = Path(sys.executable).with_name("ruff")
-    cmd = [str(ruff) if ruff.exists() else "ruff", "format", "--quiet", "--stdin-filename", "gen.py", "-"]
-    r = subprocess.run(cmd, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    exe = str(ruff) if ruff.exists() else "ruff"
+    sort = [exe, "check", "--quiet", "--select", "I", "--fix-only", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(sort, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    fmt = [exe, "format", "--quiet", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(fmt, input=r.stdout, capture_output=True, text=True, cwd=ROOT / "python", check=True)
     return r.stdout
 
 

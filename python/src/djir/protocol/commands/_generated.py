@@ -2817,5 +2817,4 @@ __all__ = [
     "FocusPositionReply",
     "GetCameraStatus",
     "CameraStatusReply",
-    "REGISTRY_ROWS",
 ]
