@@ -187,17 +187,7 @@ def _var(name: str) -> str:
 
 def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
     n = m.wire_len
-    out = [
-        f"if len(data) != {n}:",
-        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}")',
-    ]
-    prefix = _prefix(m)
-    if m.prefix_error is not None and prefix:
-        k = len(prefix)
-        out += [
-            f"if data[:{k}] != {prefix!r}:",
-            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
-        ]
+    out: list[str] = []
     names: list[str] = []
     for i, p in enumerate(m.parts):
         if isinstance(p, S.Field):
@@ -206,10 +196,21 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
             names.append(_var(p.name))
         else:
             names.append(f"_c{i}")
-    if len(names) == 1:
-        out.append(f"({names[0]},) = {sname}.unpack(data)")
-    else:
-        out.append(f"{', '.join(names)} = {sname}.unpack(data)")
+    # The unpack checks the length (struct.error on any other), so the usual case pays no len().
+    target = f"({names[0]},)" if len(names) == 1 else ", ".join(names)
+    out += [
+        "try:",
+        f"    {target} = {sname}.unpack(data)",
+        "except struct.error:",
+        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}") from None',
+    ]
+    prefix = _prefix(m)
+    if m.prefix_error is not None and prefix:
+        k = len(prefix)
+        out += [
+            f"if data[:{k}] != {prefix!r}:",
+            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
+        ]
     conds: list[str] = []  # must hold for the fast path (else the validating path raises)
     fast: list[tuple[str, str]] = []  # attribute -> expression (fast path)
     slow: list[tuple[str, str]] = []  # attribute -> expression (validating path)
@@ -460,7 +461,6 @@ def gen_python() -> str:
         row += (c.push, c.read, c.decoder, c.reply_decoder)
         L.append(f"    {row!r},")
     L += [")"]
-    names.append("REGISTRY_ROWS")
     L += ["", "__all__ = ["] + [f'    "{n}",' for n in names] + ["]", ""]
     # Drop doubled blank lines after class bodies (ruff format's layout: two between top-level).
     text = "\n".join(L)
@@ -508,6 +508,28 @@ REGIONS: dict[tuple[str, str], Callable[[], str]] = {
     ("vectors/README.md", "registry"): C.gen_readme_table,
 }
 
+
+def generated_names(module: str | None = None) -> list[str]:
+    """Public names of _generated.py, optionally only those a module re-exports."""
+    out = [e.name for e in S.ENUMS if e.python is None and module in (None, _enum_module(e.name))]
+    out += [m.cls for m in S.MESSAGES if m.special is None and module in (None, m.module)]
+    return sorted(out, key=str.lower)
+
+
+def _py_imports(module: str | None) -> Callable[[], str]:
+    return lambda: "from ._generated import (\n" + "".join(f"    {n},\n" for n in generated_names(module)) + ")"
+
+
+def _py_all(module: str | None) -> Callable[[], str]:
+    return lambda: "\n".join(f'    "{n}",' for n in generated_names(module))
+
+
+_PKG = "python/src/djir/protocol/commands/"
+_HOMES = ((None, "__init__.py"), ("gimbal", "gimbal.py"), ("camera", "camera.py"), ("user_params", "user_params.py"))
+for _mod, _path in _HOMES:
+    REGIONS[(_PKG + _path, "imports")] = _py_imports(_mod)
+    REGIONS[(_PKG + _path, "all")] = _py_all(_mod)
+
 _C_FILES = (".c", ".h")
 
 
@@ -537,8 +559,11 @@ def _format_python(text: str) -> str:
     import subprocess
 
     ruff = Path(sys.executable).with_name("ruff")
-    cmd = [str(ruff) if ruff.exists() else "ruff", "format", "--quiet", "--stdin-filename", "gen.py", "-"]
-    r = subprocess.run(cmd, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    exe = str(ruff) if ruff.exists() else "ruff"
+    sort = [exe, "check", "--quiet", "--select", "I", "--fix-only", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(sort, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    fmt = [exe, "format", "--quiet", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(fmt, input=r.stdout, capture_output=True, text=True, cwd=ROOT / "python", check=True)
     return r.stdout
 
 

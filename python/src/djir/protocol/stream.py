@@ -113,10 +113,18 @@ class Reassembler:
         return out
 
     def _feed(self, data: bytes | bytearray | memoryview) -> list[Packet | StreamError]:
-        buf = self._buf
-        buf += data
-        if len(buf) < self._need:
+        held = self._buf
+        if len(held) + len(data) < self._need:
+            held += data
             return []
+        # Work on one immutable bytes object: each packet's data is then a plain slice (one
+        # copy), the CRC32 runs over a view of it, and nothing is moved in a buffer. What is
+        # left over at the end goes back into ``held`` (at most one candidate packet).
+        if held:
+            buf = bytes(held) + data
+            held.clear()
+        else:
+            buf = data if type(data) is bytes else bytes(data)
         out: list[Packet | StreamError] = []
         n = len(buf)
         i = 0
@@ -133,6 +141,8 @@ class Reassembler:
         words = _HEADER_WORDS.unpack_from
         u32 = _U32.unpack_from
         header_ok = self._header_ok
+        skip_run = self._skip_run
+        add = out.append
         view = memoryview(buf)
         try:
             while i < n:
@@ -147,39 +157,39 @@ class Reassembler:
                         and t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] == crc16
                         and _zcrc32(view[i:end], _CRC32_PRE) == _CRC32_RESIDUE
                     ):
-                        if self._skip_run:
-                            out.append(StreamError("skipped", self._skip_run))
-                            stats.skipped_bytes += self._skip_run
-                            self._skip_run = 0
+                        if skip_run:
+                            add(StreamError("skipped", skip_run))
+                            stats.skipped_bytes += skip_run
+                            skip_run = 0
                         p = _new(Packet)
                         _set(
                             p,
                             "__dict__",
                             {
-                                "data": bytes(view[i + HEADER_LEN : end - 4]),
+                                "data": buf[i + HEADER_LEN : end - 4],
                                 "seq": seq,
                                 "cmd_type": w1 >> 8,
                                 "enc": w2 & 0xFF,
                                 "version": w1 >> 2 & 0x3F,
-                                "reserved": _RES0 if not (w2 >> 8 | w3) else bytes(view[i + 5 : i + 8]),
+                                "reserved": _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8],
                             },
                         )
-                        out.append(p)
+                        add(p)
                         packets += 1
                         i = end
                         continue
                 if buf[i] != SOF:
                     j = buf.find(_SOF_BYTES, i)
                     if j < 0:
-                        self._skip_run += n - i
+                        skip_run += n - i
                         i = n
                         break
-                    self._skip_run += j - i
+                    skip_run += j - i
                     i = j
-                if self._skip_run:
-                    out.append(StreamError("skipped", self._skip_run))
-                    stats.skipped_bytes += self._skip_run
-                    self._skip_run = 0
+                if skip_run:
+                    out.append(StreamError("skipped", skip_run))
+                    stats.skipped_bytes += skip_run
+                    skip_run = 0
                 if n - i < 3:
                     need = 3
                     break
@@ -216,7 +226,7 @@ class Reassembler:
                     p,
                     "__dict__",
                     {
-                        "data": bytes(view[i + HEADER_LEN : end - 4]),
+                        "data": buf[i + HEADER_LEN : end - 4],
                         "seq": seq,
                         "cmd_type": cmd_type,
                         "enc": enc,
@@ -230,10 +240,11 @@ class Reassembler:
         finally:
             view.release()
         self._header_ok = header_ok
+        self._skip_run = skip_run
         if packets:
             stats.packets += packets
-        if i:
-            del buf[:i]
+        if i < n:
+            held += buf[i:] if i else buf
         self._need = need
         return out
 
