@@ -12,10 +12,8 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from ..client.gimbal import USER_PARAM_IDS
 from ..protocol.commands.user_params import (
-    FOLLOW_FUNCTION,
-    MOTOR_FUNCTION,
-    PARAM_TABLE,
     FollowFunction,
     MotorFunction,
     ParameterTable,
@@ -35,8 +33,8 @@ if TYPE_CHECKING:
 
 __all__ = ["param_group", "param_id", "param_assignment"]
 
-#: Documented parameters by name (what `param get` accepts besides raw IDs).
-PARAM_NAMES = {"parameter_table": PARAM_TABLE, "follow_function": FOLLOW_FUNCTION, "motor_function": MOTOR_FUNCTION}
+#: Documented parameters by name (what `param get` accepts besides raw IDs): the client's table.
+PARAM_NAMES = USER_PARAM_IDS
 _NAME_OF = {v: k for k, v in PARAM_NAMES.items()}
 #: Friendly write forms: NAME=VALUE.
 SET_FORMS = "parameter_table=0..2, roll_mode=" + "|".join(names(RollMode)) + ", motor_off=true|false, ID=HEX"
