@@ -606,7 +606,7 @@ class Emulator:
             and config.legacy_angle_order is LegacyAngleOrder.YAW_PITCH_ROLL
         ):
             # The quirk: yaw, pitch, roll on the wire where the document has yaw, roll, pitch.
-            reply = dataclasses.replace(reply, roll=reply.pitch, pitch=reply.roll)
+            reply = g.AnglesReply(reply.return_code, reply.data_type, yaw=reply.yaw, roll=reply.pitch, pitch=reply.roll)
         raw = reply_packet(cmd_set, cmd_id, reply, seq, layout=config.layout).encode()
         self._faulty_send(raw)
 
