@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 FWVENV := .venv-firmware
 FWSTAMP := $(FWVENV)/.installed
 
-.PHONY: all sysdeps setup firmware-tools firmware-packages demo test test-python lint test-c vectors bench clean
+.PHONY: all sysdeps setup firmware-tools firmware-packages demo test test-python lint test-c vectors gen bench clean
 
 all: test
 
@@ -48,14 +48,15 @@ sysdeps:
 demo: setup
 	$(VENV)/bin/djir demo
 
-## The README's test command: system packages, lint, types, Python tests (the cross-language
-## ones in python/tests/c included), the C suite.
+## The README's test command: system packages, lint (Python and C format), types, Python
+## tests (the cross-language ones in python/tests/c included), the C suite.
 test: sysdeps setup firmware-tools lint test-python test-c
 
 lint: setup
 	cd python && ../$(VENV)/bin/ruff check src tests tools ../tools ../examples ../bench ../docs/snippets
 	cd python && ../$(VENV)/bin/ruff format --check src tests tools ../tools ../examples ../bench ../docs/snippets
 	cd python && ../$(VENV)/bin/mypy
+	sh c/tools/format_check.sh
 
 # pytest exits 5 when it collects nothing; that fails this target like any other error.
 test-python: setup
@@ -65,6 +66,11 @@ test-python: setup
 ## pytest part (python/tests/c) already ran in test-python, so this is `make -C c check`.
 test-c:
 	@if [ -f c/CMakeLists.txt ]; then $(MAKE) -C c check PYTHON=$(abspath $(PY)); else echo "c/: no C library yet"; fi
+
+## Regenerate the code and tables derived from the declaration (python/src/djir/protocol/spec.py);
+## python/tests/protocol/test_declaration.py fails while a generated file is stale.
+gen: setup
+	$(PY) python/tools/codegen.py
 
 ## Regenerate vectors/*.json from the Python reference (review the diff, then commit).
 vectors: setup

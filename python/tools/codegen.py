@@ -24,12 +24,14 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 SPEC_PATH = ROOT / "python" / "src" / "djir" / "protocol" / "spec.py"
 
 
@@ -185,17 +187,7 @@ def _var(name: str) -> str:
 
 def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
     n = m.wire_len
-    out = [
-        f"if len(data) != {n}:",
-        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}")',
-    ]
-    prefix = _prefix(m)
-    if m.prefix_error is not None and prefix:
-        k = len(prefix)
-        out += [
-            f"if data[:{k}] != {prefix!r}:",
-            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
-        ]
+    out: list[str] = []
     names: list[str] = []
     for i, p in enumerate(m.parts):
         if isinstance(p, S.Field):
@@ -204,10 +196,21 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
             names.append(_var(p.name))
         else:
             names.append(f"_c{i}")
-    if len(names) == 1:
-        out.append(f"({names[0]},) = {sname}.unpack(data)")
-    else:
-        out.append(f"{', '.join(names)} = {sname}.unpack(data)")
+    # The unpack checks the length (struct.error on any other), so the usual case pays no len().
+    target = f"({names[0]},)" if len(names) == 1 else ", ".join(names)
+    out += [
+        "try:",
+        f"    {target} = {sname}.unpack(data)",
+        "except struct.error:",
+        f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}") from None',
+    ]
+    prefix = _prefix(m)
+    if m.prefix_error is not None and prefix:
+        k = len(prefix)
+        out += [
+            f"if data[:{k}] != {prefix!r}:",
+            f'    raise DecodeError(f"{m.name}: {m.prefix_error}, got {{data[:{k}].hex()}}")',
+        ]
     conds: list[str] = []  # must hold for the fast path (else the validating path raises)
     fast: list[tuple[str, str]] = []  # attribute -> expression (fast path)
     slow: list[tuple[str, str]] = []  # attribute -> expression (validating path)
@@ -458,7 +461,6 @@ def gen_python() -> str:
         row += (c.push, c.read, c.decoder, c.reply_decoder)
         L.append(f"    {row!r},")
     L += [")"]
-    names.append("REGISTRY_ROWS")
     L += ["", "__all__ = ["] + [f'    "{n}",' for n in names] + ["]", ""]
     # Drop doubled blank lines after class bodies (ruff format's layout: two between top-level).
     text = "\n".join(L)
@@ -477,9 +479,79 @@ def _enum_module(enum: str) -> str:
 
 # --- the file list ------------------------------------------------------------------------
 
+import codegen_c as C  # noqa: E402
+
+C.init(S)
+C.STAMP = STAMP
+
+#: Whole generated files.
 TARGETS: dict[str, Callable[[], str]] = {
     "python/src/djir/protocol/commands/_generated.py": gen_python,
+    "tools/wireshark/djir_fields.lua": C.gen_lua,
 }
+
+#: Generated regions of hand-written files: (path, region name) -> text between the
+#: ``<codegen:NAME>`` and ``</codegen:NAME>`` marker lines.
+REGIONS: dict[tuple[str, str], Callable[[], str]] = {
+    ("c/include/djir_commands.h", "macros"): C.gen_h_macros,
+    ("c/include/djir_commands.h", "structs"): C.gen_h_structs,
+    ("c/src/djir_commands.c", "codecs"): C.gen_c_codecs,
+    ("c/include/djir_message.h", "msg_type"): C.gen_msg_enum,
+    ("c/include/djir_message.h", "msg_union"): C.gen_msg_union,
+    ("c/src/djir_message.c", "registry"): C.gen_registry_tables,
+    ("c/src/djir_message.c", "switches"): C.gen_decode_switches,
+    ("c/tools/decode_driver.c", "names"): C.gen_name_tables,
+    ("c/tools/decode_driver.c", "render"): C.gen_render_cases,
+    ("c/tests/msg_pack.c", "cases"): C.gen_msg_pack_cases,
+    ("c/fuzz/fuzz_unpack.c", "ids"): C.gen_fuzz_ids,
+    ("c/tools/gen_vectors_header.py", "tables"): C.gen_vector_tables,
+    ("vectors/README.md", "registry"): C.gen_readme_table,
+}
+
+
+def generated_names(module: str | None = None) -> list[str]:
+    """Public names of _generated.py, optionally only those a module re-exports."""
+    out = [e.name for e in S.ENUMS if e.python is None and module in (None, _enum_module(e.name))]
+    out += [m.cls for m in S.MESSAGES if m.special is None and module in (None, m.module)]
+    return sorted(out, key=str.lower)
+
+
+def _py_imports(module: str | None) -> Callable[[], str]:
+    return lambda: "from ._generated import (\n" + "".join(f"    {n},\n" for n in generated_names(module)) + ")"
+
+
+def _py_all(module: str | None) -> Callable[[], str]:
+    return lambda: "\n".join(f'    "{n}",' for n in generated_names(module))
+
+
+_PKG = "python/src/djir/protocol/commands/"
+_HOMES = ((None, "__init__.py"), ("gimbal", "gimbal.py"), ("camera", "camera.py"), ("user_params", "user_params.py"))
+for _mod, _path in _HOMES:
+    REGIONS[(_PKG + _path, "imports")] = _py_imports(_mod)
+    REGIONS[(_PKG + _path, "all")] = _py_all(_mod)
+
+_C_FILES = (".c", ".h")
+
+
+def _region_body(path: str, text: str) -> str:
+    """C regions are fenced from clang-format, so formatting the file keeps them as generated."""
+    if path.endswith(_C_FILES):
+        return f"/* clang-format off */\n{text}\n/* clang-format on */\n"
+    return text + "\n"
+
+
+def apply_regions(path: str, current: str) -> str:
+    out = current
+    for (p, name), fn in REGIONS.items():
+        if p != path:
+            continue
+        begin = re.compile(rf"^.*<codegen:{name}>.*\n", re.M)
+        end = re.compile(rf"^.*</codegen:{name}>.*$", re.M)
+        b, e = begin.search(out), end.search(out)
+        if b is None or e is None or e.start() < b.end():
+            raise SystemExit(f"{path}: no <codegen:{name}> ... </codegen:{name}> markers")
+        out = out[: b.end()] + _region_body(path, fn()) + out[e.start() :]
+    return out
 
 
 def _format_python(text: str) -> str:
@@ -487,13 +559,19 @@ def _format_python(text: str) -> str:
     import subprocess
 
     ruff = Path(sys.executable).with_name("ruff")
-    cmd = [str(ruff) if ruff.exists() else "ruff", "format", "--quiet", "--stdin-filename", "gen.py", "-"]
-    r = subprocess.run(cmd, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    exe = str(ruff) if ruff.exists() else "ruff"
+    sort = [exe, "check", "--quiet", "--select", "I", "--fix-only", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(sort, input=text, capture_output=True, text=True, cwd=ROOT / "python", check=True)
+    fmt = [exe, "format", "--quiet", "--stdin-filename", "gen.py", "-"]
+    r = subprocess.run(fmt, input=r.stdout, capture_output=True, text=True, cwd=ROOT / "python", check=True)
     return r.stdout
 
 
-def render(path: str) -> str:
-    text = TARGETS[path]()
+def render(path: str, root: Path) -> str:
+    if path in TARGETS:
+        text = TARGETS[path]()
+    else:
+        text = apply_regions(path, (root / path).read_text())
     if path.endswith(".py"):
         text = _format_python(text)
     return text
@@ -505,9 +583,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--root", type=Path, default=ROOT, help="the tree whose files to write or check")
     args = ap.parse_args(argv)
     stale = []
-    for path in TARGETS:
-        want = render(path)
+    paths = list(TARGETS) + sorted({p for p, _ in REGIONS})
+    for path in paths:
         target = args.root / path
+        if path not in TARGETS and not target.exists():
+            stale.append(path)
+            continue
+        want = render(path, args.root)
         have = target.read_text() if target.exists() else None
         if have == want:
             continue

@@ -6,12 +6,13 @@
 -- is named with its fields. Filter fields start with "djir." (djir.cmd_set, djir.cmd_id,
 -- djir.seq, djir.cmd_type, djir.crc16_ok, djir.crc32_ok, djir.cmd, djir.position_control.yaw,
 -- djir.attitude.yaw, ...). Install: docs/wireshark.md. The per-message table is
--- djir_fields.lua beside this file, generated from the djir Python package.
+-- djir_messages.lua beside this file, generated from the djir Python package
+-- (tools/wireshark/gen_fields.py).
 --
 -- Not affiliated with DJI.
 
 local script_dir = (debug.getinfo(1, "S").source:match("^@(.*[/\\])") or "./")
-local T = dofile(script_dir .. "djir_fields.lua")
+local T = dofile(script_dir .. "djir_messages.lua")
 
 local HOST_TX, GIMBAL_TX = 0x223, 0x222
 local MIN_LEN, MAX_LEN = 17, 1023

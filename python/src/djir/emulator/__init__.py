@@ -1,7 +1,7 @@
 """A virtual DJI RS gimbal: answers the DJI R SDK protocol on any python-can bus.
 
 Every test, the demo and every user without hardware runs against it. It answers the way
-current firmware does (``PROTOCOL-NOTES.md``); ``docs/emulator.md`` lists what is modelled,
+current firmware does (``docs/protocol.md``); ``docs/emulator.md`` lists what is modelled,
 what is simplified and where each behaviour comes from.
 
 Public API::
@@ -19,7 +19,7 @@ Public API::
     clock.advance(0.5)                     # motion, fail-safe, pushes, auto-tune, background
                                            # traffic and delayed replies, deterministically
 
-    emu.state    # GimbalState snapshot: attitude, joint, handle, limits, stiffness, push,
+    emu.state    # EmulatorState snapshot: attitude, joint, handle, limits, stiffness, push,
                  # modes, user parameters, recording, focus, auto-tune, ...
     emu.stats    # EmulatorStats snapshot: packets received, bad CRC dropped, replies sent, ...
     emu.configure(layout="legacy", faults=Faults(drop=0.2, seed=1))   # change while running
@@ -33,7 +33,8 @@ Behaviour in one paragraph: the emulator listens on 0x223 only and answers on 0x
 CmdType 0x20 and the command's SEQ, in the configured reply layout, immediately from its
 receive thread (fault injection may drop, corrupt, duplicate, delay or reorder replies).
 Nothing is answered for CmdType 0, nor for commands that have no reply (joystick/dial
-0E/0A, focus set-position, the host's version announcement). Malformed payloads get return
+0E/0A, focus set-position, the host's version announcement), nor, with
+``silent_autotune_track``, for 0E/0F and 0E/11 (the document shows no reply for them). Malformed payloads get return
 code 0x01, commands it cannot carry out 0x02. Packets with a bad CRC are dropped silently
 and counted. Pushes (0E/08 at ``push_rate_hz`` after 0E/07 enable, 0E/10 during auto-tune)
 are command frames with CmdType 0x00 and the gimbal's own SEQ counter.
@@ -49,7 +50,7 @@ from .emulator import FOCUS_WHEEL_ID, HEARTBEAT_ID, Emulator
 from .host import HostLink, HostTimeout
 from .model import GimbalModel, Rejected
 from .slcan import SlcanPtyBus
-from .state import Angles, AutoTuneInfo, EmulatorStats, FocusInfo, GimbalState, Limits, Stiffness
+from .state import AutoTuneInfo, EmuAngles, EmulatorState, EmulatorStats, EmuStiffness, FocusInfo, Limits
 
 __all__ = [
     "Emulator",
@@ -59,11 +60,11 @@ __all__ = [
     "RealClock",
     "VirtualClock",
     "TimerHandle",
-    "GimbalState",
+    "EmulatorState",
     "EmulatorStats",
-    "Angles",
+    "EmuAngles",
     "Limits",
-    "Stiffness",
+    "EmuStiffness",
     "AutoTuneInfo",
     "FocusInfo",
     "GimbalModel",
