@@ -72,8 +72,8 @@ void HAL_CAN_RxFifo0MsgPendingCallback(CAN_HandleTypeDef *hcan)
             continue;
         }
         rx_ring[rx_head].id = h.IDE == CAN_ID_STD ? h.StdId : h.ExtId;
-        rx_ring[rx_head].flags = (h.IDE == CAN_ID_EXT ? DJIR_CAN_FLAG_EXTENDED : 0u) |
-                                 (h.RTR == CAN_RTR_REMOTE ? DJIR_CAN_FLAG_REMOTE : 0u);
+        rx_ring[rx_head].flags =
+            (h.IDE == CAN_ID_EXT ? DJIR_CAN_FLAG_EXTENDED : 0u) | (h.RTR == CAN_RTR_REMOTE ? DJIR_CAN_FLAG_REMOTE : 0u);
         rx_ring[rx_head].len = (uint8_t)h.DLC;
         memcpy(rx_ring[rx_head].data, data, 8);
         rx_head = next;

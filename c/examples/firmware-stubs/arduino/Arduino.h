@@ -4,7 +4,8 @@
 #include <stdint.h>
 #include <string.h>
 unsigned long millis(void);
-class HardwareSerial {
+class HardwareSerial
+{
   public:
     void begin(unsigned long baud);
     int printf(const char *fmt, ...) __attribute__((format(printf, 2, 3)));

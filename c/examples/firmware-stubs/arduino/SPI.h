@@ -1,7 +1,8 @@
 /* Stand-in for the Arduino SPI library header (see ../README.md). */
 #ifndef SPI_STUB_H
 #define SPI_STUB_H
-class SPIClass {
+class SPIClass
+{
   public:
     void begin();
 };

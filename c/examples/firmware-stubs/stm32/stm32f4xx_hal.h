@@ -14,8 +14,8 @@ typedef struct {
     uint32_t StdId, ExtId, IDE, RTR, DLC, Timestamp, FilterMatchIndex;
 } CAN_RxHeaderTypeDef;
 typedef struct {
-    uint32_t FilterIdHigh, FilterIdLow, FilterMaskIdHigh, FilterMaskIdLow, FilterFIFOAssignment, FilterBank,
-        FilterMode, FilterScale, FilterActivation, SlaveStartFilterBank;
+    uint32_t FilterIdHigh, FilterIdLow, FilterMaskIdHigh, FilterMaskIdLow, FilterFIFOAssignment, FilterBank, FilterMode,
+        FilterScale, FilterActivation, SlaveStartFilterBank;
 } CAN_FilterTypeDef;
 #define CAN_ID_STD (0x00000000U)
 #define CAN_ID_EXT (0x00000004U)

@@ -11,8 +11,8 @@ typedef struct {
         TxEventFifoControl, MessageMarker;
 } FDCAN_TxHeaderTypeDef;
 typedef struct {
-    uint32_t Identifier, IdType, RxFrameType, DataLength, ErrorStateIndicator, BitRateSwitch, FDFormat,
-        RxTimestamp, FilterIndex, IsFilterMatchingFrame;
+    uint32_t Identifier, IdType, RxFrameType, DataLength, ErrorStateIndicator, BitRateSwitch, FDFormat, RxTimestamp,
+        FilterIndex, IsFilterMatchingFrame;
 } FDCAN_RxHeaderTypeDef;
 typedef struct {
     uint32_t IdType, FilterIndex, FilterType, FilterConfig, FilterID1, FilterID2;

@@ -65,7 +65,8 @@ void app_main(void)
     twai_general_config_t g = TWAI_GENERAL_CONFIG_DEFAULT(TX_GPIO, RX_GPIO, TWAI_MODE_NORMAL);
     twai_timing_config_t t = TWAI_TIMING_CONFIG_1MBITS();
     /* Accept 0x222 only (gimbal to host): code 0x222 << 21, standard-ID mask bits. */
-    twai_filter_config_t f = {.acceptance_code = 0x222u << 21, .acceptance_mask = ~(0x7FFu << 21), .single_filter = true};
+    twai_filter_config_t f = {
+        .acceptance_code = 0x222u << 21, .acceptance_mask = ~(0x7FFu << 21), .single_filter = true};
     djir_platform_t platform;
     uint32_t next = 0;
     ESP_ERROR_CHECK(twai_driver_install(&g, &t, &f));

@@ -2,10 +2,10 @@
  * ../README.md): not Espressif's header. */
 #ifndef TWAI_STUB_H
 #define TWAI_STUB_H
-#include <stdbool.h>
-#include <stdint.h>
 #include "esp_err.h"
 #include "freertos/FreeRTOS.h"
+#include <stdbool.h>
+#include <stdint.h>
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -44,11 +44,19 @@ typedef struct {
     uint8_t data[8];
 } twai_message_t;
 #define TWAI_GENERAL_CONFIG_DEFAULT(tx_io_num, rx_io_num, op_mode)                                                     \
-    {.mode = op_mode, .tx_io = tx_io_num, .rx_io = rx_io_num, .clkout_io = TWAI_IO_UNUSED,                             \
-     .bus_off_io = TWAI_IO_UNUSED, .tx_queue_len = 5, .rx_queue_len = 5, .alerts_enabled = 0, .clkout_divider = 0,     \
-     .intr_flags = 0}
-#define TWAI_TIMING_CONFIG_1MBITS() {.brp = 4, .tseg_1 = 15, .tseg_2 = 4, .sjw = 3, .triple_sampling = false}
-#define TWAI_FILTER_CONFIG_ACCEPT_ALL() {.acceptance_code = 0, .acceptance_mask = 0xFFFFFFFF, .single_filter = true}
+    {                                                                                                                  \
+        .mode = op_mode, .tx_io = tx_io_num, .rx_io = rx_io_num, .clkout_io = TWAI_IO_UNUSED,                          \
+        .bus_off_io = TWAI_IO_UNUSED, .tx_queue_len = 5, .rx_queue_len = 5, .alerts_enabled = 0, .clkout_divider = 0,  \
+        .intr_flags = 0                                                                                                \
+    }
+#define TWAI_TIMING_CONFIG_1MBITS()                                                                                    \
+    {                                                                                                                  \
+        .brp = 4, .tseg_1 = 15, .tseg_2 = 4, .sjw = 3, .triple_sampling = false                                        \
+    }
+#define TWAI_FILTER_CONFIG_ACCEPT_ALL()                                                                                \
+    {                                                                                                                  \
+        .acceptance_code = 0, .acceptance_mask = 0xFFFFFFFF, .single_filter = true                                     \
+    }
 esp_err_t twai_driver_install(const twai_general_config_t *g_config, const twai_timing_config_t *t_config,
                               const twai_filter_config_t *f_config);
 esp_err_t twai_start(void);
