@@ -114,7 +114,7 @@ def test_verbose_frame_log_is_shut_down_exactly_once(djir: Any, sim_factory: Any
     second traceback came from the log's late shutdown writing to the dead port."""
     r = djir("--sim", "-v", "angles")
     assert r.code == 0, r.err
-    assert "not properly shut down" not in r.err and " tx 223#" in r.err
+    assert "not properly shut down" not in r.err and " can0 223#" in r.err  # candump -l lines
     code, err, _ = _kill_adapter_under(sim_factory, ["-v", "speed", "--yaw", "5", "--for", "30"])
     assert code == 3, err
     assert "Traceback" not in err and "not properly shut down" not in err

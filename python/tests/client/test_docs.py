@@ -19,6 +19,8 @@ TESTED = {
     "examples/push_logger.py",
     "examples/timelapse_pan.py",
     "python/tests/client/test_doc_snippets.py",
+    # run by python/tests/docs/test_docs.py, like every docs/snippets/*.py
+    "docs/snippets/python_protocol.py",
 }
 _BLOCK = re.compile(r"(?:<!--\s*snippet:\s*(\S+)\s*-->\n)?```python\n(.*?)```", re.S)
 
