@@ -110,6 +110,9 @@ class EmulatorConfig:
     ``camera_connected``: with False, camera commands fail with return code 0x02.
     ``joint_yaw_reversed``: report joint yaw with the opposite sign (0E/02 joint and the
     push), as some models do: positive yaw speed then *decreases* the reported joint yaw.
+    ``accel_limit_dps2`` / ``response_lag_s``: speed-control dynamics (ours, see
+    :mod:`djir.emulator.dynamics`): the joints accelerate at most this fast (0 = at once)
+    and obey a speed command this long after it arrives (0 = at once). Both 0 by default.
     ``faults``: see :class:`Faults`. ``seed`` drives the noise and background payloads.
     """
 
@@ -130,6 +133,8 @@ class EmulatorConfig:
     focus_wheel_hz: float = 0.0
     camera_connected: bool = True
     joint_yaw_reversed: bool = False
+    accel_limit_dps2: float = 0.0
+    response_lag_s: float = 0.0
     faults: Faults = field(default_factory=Faults)
     seed: int = 0
 
@@ -169,6 +174,11 @@ class EmulatorConfig:
         for name in ("camera_connected", "joint_yaw_reversed"):
             if not isinstance(getattr(self, name), bool):
                 raise FieldRangeError(name, getattr(self, name), "true or false")
+        acc = self.accel_limit_dps2
+        if isinstance(acc, bool) or not isinstance(acc, (int, float)) or not math.isfinite(acc) or not 0 <= acc <= 1e6:
+            raise FieldRangeError("accel_limit_dps2", acc, "0..1000000 deg/s² (0 = infinite)")
+        object.__setattr__(self, "accel_limit_dps2", float(acc))
+        object.__setattr__(self, "response_lag_s", _seconds("response_lag_s", self.response_lag_s, 0.0, 1.0))
         if not isinstance(self.faults, Faults):
             raise FieldRangeError("faults", self.faults, "a Faults instance")
         object.__setattr__(self, "seed", _int("seed", self.seed, 0, 2**63 - 1))

@@ -20,6 +20,7 @@ from ..protocol.commands import gimbal as g
 from ..protocol.commands import user_params as up
 from ..protocol.commands._base import Command, Reply, ReturnCode, StatusReply
 from .config import EmulatorConfig
+from .dynamics import Dynamics
 from .state import Angles, AutoTuneInfo, FocusInfo, GimbalState, Limits, Stiffness
 
 __all__ = ["GimbalModel", "Rejected", "AXES", "V25_POSITION_RANGE", "V25_LIMIT_RANGE"]
@@ -92,6 +93,8 @@ class GimbalModel:
         self._move: _Move | None = None
         self.velocity = {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}
         self._velocity_deadline = 0.0
+        #: Speed-control dynamics (acceleration, lag); inert unless configured.
+        self._dyn = Dynamics(config.accel_limit_dps2, config.response_lag_s)
         self.push_enabled = False
         self.orientation = g.Orientation.LANDSCAPE
         self.follow_mode = g.FollowMode.YAW_FOLLOW
@@ -133,6 +136,8 @@ class GimbalModel:
             if self._move is not None:
                 for axis in AXES:
                     self.joint[axis] = self._move.at(axis, now)
+            elif self._dyn.enabled:
+                self._dyn.advance(self.joint, t0, now)
             elif self.motion in ("speed", "joystick"):
                 dt = max(0.0, min(now, self._velocity_deadline) - t0)
                 for axis in AXES:
@@ -141,7 +146,8 @@ class GimbalModel:
                 dt = max(0.0, min(now, self._dial_deadline) - t0)
                 rate = self.dial / _DIAL_FULL * self.config.dial_full_scale
                 self.focus_position = _clamp(self.focus_position + rate * dt, 0.0, float(g.FOCUS_MAX))
-            self._clamp_to_limits()
+            for axis in self._clamp_to_limits():
+                self._dyn.stop_axis(axis)
             self.t = now
         if self._move is not None and now >= self._move.t1:
             for axis in AXES:
@@ -195,6 +201,7 @@ class GimbalModel:
     def _cancel_motion(self) -> None:
         self._move = None
         self._stop_velocity()
+        self._dyn.reset()
 
     def _axis_bounds(self, axis: str) -> tuple[float, float]:
         lim = self.limits
@@ -206,14 +213,15 @@ class GimbalModel:
             return (-math.inf, math.inf)
         return (-float(lim.yaw_min), float(lim.yaw_max))
 
-    def _clamp_to_limits(self) -> bool:
-        changed = False
+    def _clamp_to_limits(self) -> list[str]:
+        """Clamp the joints into the limits; the axes that were clamped."""
+        changed = []
         for axis in AXES:
             lo, hi = self._axis_bounds(axis)
             v = _clamp(self.joint[axis], lo, hi)
             if v != self.joint[axis]:
                 self.joint[axis] = v
-                changed = True
+                changed.append(axis)
         return changed
 
     # --- derived values ---------------------------------------------------------------
@@ -283,7 +291,7 @@ class GimbalModel:
             handle=Angles(**self.handle),
             motion=self.motion,
             target=None if move is None else Angles(**self._target_attitude(move.end)),
-            velocity=Angles(**self.velocity),
+            velocity=Angles(**(self._dyn.speed if self._dyn.enabled else self.velocity)),
             speed_control=self.motion == "speed",
             limits=self.limits,
             stiffness=self.stiffness,
@@ -361,6 +369,7 @@ class GimbalModel:
             lo, hi = self._axis_bounds(axis)
             target_joint[axis] = _clamp(target_joint[axis], lo, hi)
         self._stop_velocity()
+        self._dyn.reset()
         if duration <= 0:
             self.joint = dict(target_joint)
             self._move = None
@@ -412,12 +421,14 @@ class GimbalModel:
             was = self.motion == "speed"
             if was:
                 self._stop_velocity()
+                self._dyn.command(now, {"yaw": 0.0, "roll": 0.0, "pitch": 0.0}, math.inf)
             return StatusReply(), "speed control released" if was else "release (speed control was not active)"
         self._need_motors()
         self._move = None
         self.velocity = {"yaw": cmd.yaw_speed, "roll": cmd.roll_speed, "pitch": cmd.pitch_speed}
         self.motion = "speed"
         self._velocity_deadline = now + self.config.speed_timeout_s
+        self._dyn.command(now, self.velocity, self._velocity_deadline)
         return StatusReply(), (
             f"speed yaw {cmd.yaw_speed:g} roll {cmd.roll_speed:g} pitch {cmd.pitch_speed:g} °/s "
             f"for up to {self.config.speed_timeout_s:g} s"
@@ -506,6 +517,7 @@ class GimbalModel:
         }
         self.motion = "joystick"
         self._velocity_deadline = now + self.config.speed_timeout_s
+        self._dyn.command(now, self.velocity, self._velocity_deadline)
         v = self.velocity
         return None, f"joystick: yaw {v['yaw']:.1f} roll {v['roll']:.1f} pitch {v['pitch']:.1f} °/s"
 
@@ -692,6 +704,8 @@ class GimbalModel:
         """Take new settings (the current motion and state are kept)."""
         self.config = config
         self.camera_connected = config.camera_connected
+        self._dyn.accel = config.accel_limit_dps2 if config.accel_limit_dps2 > 0 else math.inf
+        self._dyn.lag = config.response_lag_s
 
 
 _Handler = Callable[[GimbalModel, object, float], "tuple[Reply | None, str]"]
