@@ -19,6 +19,7 @@ from .decode_cmd import decode_cmd
 from .demo_cmd import demo_cmd
 from .frame_cmd import frame_group
 from .gimbal_cmds import COMMANDS
+from .motion_cmds import COMMANDS as MOTION_COMMANDS
 from .sim_cmd import sim_cmd
 from .sniff_cmd import sniff_cmd
 from .watch_cmd import watch_cmd
@@ -51,6 +52,8 @@ cli.add_command(decode_cmd)
 cli.add_command(frame_group)
 cli.add_command(sniff_cmd)
 for _cmd in COMMANDS:
+    cli.add_command(_cmd)
+for _cmd in MOTION_COMMANDS:
     cli.add_command(_cmd)
 cli.add_command(watch_cmd)
 cli.add_command(sim_cmd)

@@ -331,18 +331,15 @@ def execute(
     :class:`MotionAbortedError` if the gimbal falls that far behind; ``camera`` sends the
     keyframes' shutter and record actions (0D/00).
     """
-    for name, value, lo, hi in (
-        ("rate_hz", rate_hz, 10.0, 100.0),
-        ("latency", latency, 0.0, 0.5),
-        ("gain", gain, 0.0, 20.0),
-        ("settle_tolerance", settle_tolerance, 0.01, 10.0),
-        ("settle_timeout", settle_timeout, 0.0, 60.0),
-        ("max_error", max_error, 0.5, 360.0),
-    ):
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
-            raise FieldRangeError(name, value, f"{lo:g}..{hi:g}")
-    if lead_in_speed is not None and not 1.0 <= lead_in_speed <= 180.0:
-        raise FieldRangeError("lead_in_speed", lead_in_speed, "1..180 deg/s or None")
+    check_options(
+        rate_hz=rate_hz,
+        latency=latency,
+        gain=gain,
+        settle_tolerance=settle_tolerance,
+        settle_timeout=settle_timeout,
+        max_error=max_error,
+        lead_in_speed=lead_in_speed,
+    )
     if not isinstance(plan, Plan):
         raise TypeError("execute() takes a Plan: plan(Sequence.load(path))")
     opts = {
@@ -357,6 +354,27 @@ def execute(
         "camera": camera,
     }
     return Execution(gimbal, plan, opts, on_progress)
+
+
+_RANGES = {
+    "rate_hz": (10.0, 100.0),
+    "latency": (0.0, 0.5),
+    "gain": (0.0, 20.0),
+    "settle_tolerance": (0.01, 10.0),
+    "settle_timeout": (0.0, 60.0),
+    "max_error": (0.5, 360.0),
+    "lead_in_speed": (1.0, 180.0),
+}
+
+
+def check_options(**options: float | None) -> None:
+    """Check :func:`execute` options by name; :class:`FieldRangeError` naming the first bad one."""
+    for name, value in options.items():
+        lo, hi = _RANGES[name]
+        if name == "lead_in_speed" and value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
+            raise FieldRangeError(name, value, f"{lo:g}..{hi:g}")
 
 
 async def _camera(gimbal: Gimbal, action: str) -> None:

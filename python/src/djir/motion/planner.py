@@ -471,7 +471,8 @@ def plan(seq: Sequence, limits: MotionLimits | None = None, *, stretch: bool = F
         if fatal:
             raise fatal[0][2]
         if not stretch:
-            raise min(bad, key=lambda b: b[0])[2]
+            prio = {"speed": 0, "accel": 1, "step": 2}
+            raise min(bad, key=lambda b: (b[0], prio[b[2].quantity]))[2]
         factors: dict[int, float] = {}
         for k, ratio, _err in bad:
             factors[k] = max(factors.get(k, 1.0), ratio * 1.002)

@@ -1,0 +1,101 @@
+"""Record the attitude (and optionally the focus motor) over time, as a sequence.
+
+A recording is an ordinary sequence file (every sample a keyframe with ``"ease":
+"spline"``, ``t`` from 0) with a ``"recorded"`` object, so ``djir run`` and
+:func:`~djir.motion.execute` replay it with the same timing.
+"""
+
+from __future__ import annotations
+
+import datetime
+import math
+from collections.abc import Awaitable, Callable
+from typing import TYPE_CHECKING, Any
+
+from ..errors import FieldRangeError
+from .executor import LoopTime, Timebase
+from .pose import wrap180
+from .sequence import Keyframe, Sequence
+
+if TYPE_CHECKING:
+    from ..client.gimbal import Gimbal
+
+__all__ = ["Recorder", "record"]
+
+
+class Recorder:
+    """Collects samples; :meth:`sequence` turns them into a :class:`Sequence`."""
+
+    def __init__(self, rate_hz: float = 20.0, *, focus: bool = False) -> None:
+        if isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float)) or not 1.0 <= rate_hz <= 100.0:
+            raise FieldRangeError("rate_hz", rate_hz, "1..100 Hz")
+        self.rate_hz = float(rate_hz)
+        self.focus = focus
+        self.keyframes: list[Keyframe] = []
+        self.started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+    async def sample(self, gimbal: Gimbal, t: float) -> Keyframe:
+        """Read the attitude (and focus) now, as the keyframe at ``t`` seconds."""
+        a = await gimbal.get_attitude()
+        focus = float((await gimbal.get_focus_position()).position) if self.focus else None
+        yaw = a.yaw
+        if self.keyframes and self.keyframes[-1].yaw is not None:
+            prev = self.keyframes[-1].yaw
+            yaw = prev + wrap180(yaw - prev)  # continuous through ±180
+        t = round(t, 4)
+        if self.keyframes and t <= self.keyframes[-1].t:
+            t = self.keyframes[-1].t + 1e-3
+        kf = Keyframe(
+            t, round(yaw, 3), round(a.pitch, 3), round(a.roll, 3), focus, "spline" if self.keyframes else "linear"
+        )
+        self.keyframes.append(kf)
+        return kf
+
+    def sequence(self, name: str | None = None) -> Sequence:
+        if not self.keyframes:
+            raise FieldRangeError("recording", 0, "at least one sample")
+        return Sequence(
+            tuple(self.keyframes),
+            name=name,
+            yaw_wrap="continuous",
+            recorded={"rate_hz": self.rate_hz, "started": self.started, "samples": len(self.keyframes)},
+        )
+
+
+async def record(
+    gimbal: Gimbal,
+    duration: float,
+    *,
+    rate_hz: float = 20.0,
+    focus: bool = False,
+    timebase: Timebase | None = None,
+    on_sample: Callable[[Keyframe], Awaitable[None] | None] | None = None,
+    before_sample: Callable[[float], Awaitable[None] | None] | None = None,
+    recorder: Recorder | None = None,
+) -> Sequence:
+    """Record for ``duration`` seconds at ``rate_hz``. ``before_sample(t)`` runs before each
+    sample (a test or benchmark moves the gimbal there); ``recorder`` lets an interrupted
+    caller keep what was recorded so far."""
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0 < duration <= 86400:
+        raise FieldRangeError("duration", duration, "0 < seconds <= 86400")
+    rec = recorder or Recorder(rate_hz, focus=focus)
+    tb = timebase or LoopTime()
+    period = 1.0 / rec.rate_hz
+    n = math.floor(duration * rec.rate_hz + 1e-9)
+    t0 = tb.now()
+    for k in range(n + 1):
+        await tb.sleep_until(t0 + k * period)
+        if before_sample is not None:
+            r = before_sample(k * period)
+            if r is not None:
+                await r
+        kf = await rec.sample(gimbal, k * period)
+        if on_sample is not None:
+            r2 = on_sample(kf)
+            if r2 is not None:
+                await r2
+    return rec.sequence()
+
+
+def recording_info(seq: Sequence) -> dict[str, Any]:
+    return dict(seq.recorded or {})
