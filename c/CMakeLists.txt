@@ -36,7 +36,8 @@ set(DJIR_SOURCES
   src/djir_can.c
   src/djir_commands.c
   src/djir_message.c
-  src/djir_client.c)
+  src/djir_client.c
+  src/djir_motion.c)
 set(DJIR_HEADERS
   include/djir.h
   include/djir_common.h
@@ -46,7 +47,8 @@ set(DJIR_HEADERS
   include/djir_can.h
   include/djir_commands.h
   include/djir_message.h
-  include/djir_client.h)
+  include/djir_client.h
+  include/djir_motion.h)
 
 add_library(djir STATIC ${DJIR_SOURCES})
 add_library(djir::djir ALIAS djir)

@@ -8,6 +8,7 @@
 #include "djir_common.h"
 #include "djir_crc.h"
 #include "djir_message.h"
+#include "djir_motion.h"
 #include "djir_packet.h"
 #include "djir_stream.h"
 

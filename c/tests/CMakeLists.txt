@@ -1,4 +1,4 @@
-# C tests (tests/test_api.c, tests/test_client.c, tests/test_internal.c, tests/test_vectors.c,
+# C tests (tests/test_api.c, tests/test_client.c, tests/test_internal.c, tests/test_vectors.c, tests/test_motion.c,
 # run by ctest in `make -C c test`). Tier 1 (test_api, test_client): black-box, public headers only. Tier 2
 # (test_internal): white-box invariants of the reassembler and table equivalence.
 # test_vectors: every vectors/*.json file, compiled in by tools/gen_vectors_header.py.
@@ -39,7 +39,18 @@ add_executable(test_vectors test_vectors.c msg_pack.c ${CMAKE_CURRENT_BINARY_DIR
 target_include_directories(test_vectors PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_vectors PRIVATE djir_decode_driver)
 
-foreach(t test_api test_client test_internal test_vectors)
+# test_motion: vectors/motion.json through djir_motion (tools/gen_motion_header.py).
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/motion_data.h
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/../tools/gen_motion_header.py
+          ${DJIR_VECTORS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/motion_data.h
+  DEPENDS ${DJIR_VECTORS_DIR}/motion.json ${CMAKE_CURRENT_SOURCE_DIR}/../tools/gen_motion_header.py
+  COMMENT "Generating motion_data.h from vectors/motion.json")
+add_executable(test_motion test_motion.c ${CMAKE_CURRENT_BINARY_DIR}/motion_data.h)
+target_include_directories(test_motion PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_motion PRIVATE djir)
+
+foreach(t test_api test_client test_internal test_vectors test_motion)
   target_compile_options(${t} PRIVATE ${DJIR_TEST_WARNINGS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()

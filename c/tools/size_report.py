@@ -46,6 +46,9 @@ CORE = ("djir_crc", "djir_packet", "djir_stream")
 BUDGET_CORE = 3 * 1024
 BUDGET_LIB = 12 * 1024
 BUDGET_CLIENT_RAM = 1024
+#: Optional modules: not part of the protocol library's budget (a firmware that does not
+#: call them does not link them), each with a budget of its own.
+OPTIONAL = {"djir_motion": 2 * 1024}
 
 
 def size_of(objs: list[Path]) -> dict[str, tuple[int, int, int]]:
@@ -109,9 +112,15 @@ def main() -> int:
                     print(f"  {name + '.o':<16}{text:>7}{data:>7}{bss:>7}")
                     tot = [tot[0] + text, tot[1] + data, tot[2] + bss]
                 core = sum(sizes[n][0] + sizes[n][1] for n in CORE)
-                lib = tot[0] + tot[1]
+                lib = tot[0] + tot[1] - sum(sizes[n][0] + sizes[n][1] for n in OPTIONAL if n in sizes)
                 print(f"  {'total':<16}{tot[0]:>7}{tot[1]:>7}{tot[2]:>7}")
-                print(f"  flash: CRC+framing+reassembler {core} B, whole library {lib} B")
+                print(f"  flash: CRC+framing+reassembler {core} B, whole library {lib} B (without optional modules)")
+                for name, budget in OPTIONAL.items():
+                    if name in sizes:
+                        opt = sizes[name][0] + sizes[name][1]
+                        print(f"  optional {name}: {opt} B (budget {budget} B)")
+                        if opt > budget:
+                            failures.append(f"{cpu} {name} flash {opt} B > {budget} B")
                 figures[f"{cpu}/{'small' if small else 'full'}"] = {
                     "objects": sizes,
                     "core_flash": core,
