@@ -14,6 +14,7 @@ be within 1e-6 of a tie are left out, so an ulp of difference could not flip a r
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import random
@@ -51,7 +52,10 @@ def cases() -> list[tuple[str, list[tuple[float, float, int]]]]:
         ("linear pan", [(0.0, 0.0, 0), (4.0, 60.0, 0)]),
         ("in-out pan", [(0.0, 0.0, 0), (4.0, 60.0, 1)]),
         ("issue example yaw", [(0.0, 0.0, 0), (4.0, 60.0, 1), (8.0, 0.0, 0)]),
-        ("spline 6 keys", [(0.0, 0.0, 0), (4.0, 50.0, 2), (8.0, 120.0, 2), (12.0, 80.0, 2), (16.0, 20.0, 2), (20.0, 60.0, 2)]),
+        (
+            "spline 6 keys",
+            [(0.0, 0.0, 0), (4.0, 50.0, 2), (8.0, 120.0, 2), (12.0, 80.0, 2), (16.0, 20.0, 2), (20.0, 60.0, 2)],
+        ),
         ("spline uneven times", [(0.0, -10.0, 0), (0.7, 5.0, 2), (3.1, -30.0, 2), (3.5, -28.0, 2), (9.0, 40.0, 2)]),
         ("spline next to linear", [(0.0, 0.0, 0), (2.0, 20.0, 0), (5.0, 10.0, 2), (6.0, 30.0, 2), (8.0, 30.0, 0)]),
         ("spline next to in-out", [(0.0, 0.0, 0), (2.0, 20.0, 1), (5.0, -10.0, 2), (6.5, 15.0, 1), (9.0, 0.0, 2)]),
@@ -74,7 +78,7 @@ def sample_times(keys: list[tuple[float, float, int]]) -> list[float]:
     ts = {keys[0][0] - 1.0, keys[-1][0] + 1.0}
     for k in keys:
         ts.add(k[0])
-    for a, b in zip(keys, keys[1:], strict=False):
+    for a, b in itertools.pairwise(keys):
         dt = b[0] - a[0]
         for f in (0.001, 0.1, 0.25, 0.5, 0.7, 0.999):
             ts.add(round(a[0] + dt * f, 4))

@@ -89,7 +89,7 @@ def _check_within(p, speed: float, accel: float) -> None:  # type: ignore[no-unt
             assert max(abs(a) for a in accs) <= accel * 1.02 + 1e-6
         # speed steps at linear keys stay within accel x STEP_S
         for k in range(len(tr)):
-            if k > 0 and tr.ease[k] == 0 or k + 1 < len(tr) and tr.ease[k + 1] == 0:
+            if (k > 0 and tr.ease[k] == 0) or (k + 1 < len(tr) and tr.ease[k + 1] == 0):
                 before = sample_track(tr, tr.t[k] - 1e-7)[1] if k > 0 else 0.0
                 after = sample_track(tr, tr.t[k] + 1e-7)[1] if k + 1 < len(tr) else 0.0
                 assert abs(after - before) <= accel * STEP_S * 1.001 + 1e-3
@@ -109,7 +109,10 @@ def test_issue_minimal_example_plans() -> None:
 
 
 def test_limit_errors_name_keyframe_axis_and_line() -> None:
-    text = '{"keyframes": [\n {"t": 0, "yaw": 0},\n {"t": 1, "yaw": 10, "ease": "in-out"},\n {"t": 1.5, "pitch": 80, "yaw": 170, "ease": "spline"}\n]}'
+    text = (
+        '{"keyframes": [\n {"t": 0, "yaw": 0},\n {"t": 1, "yaw": 10, "ease": "in-out"},\n'
+        ' {"t": 1.5, "pitch": 80, "yaw": 170, "ease": "spline"}\n]}'
+    )
     seq = Sequence.loads(text, source="fast.json")
     with pytest.raises(PlanLimitError) as ei:
         plan(seq)
@@ -134,7 +137,14 @@ def test_gimbal_angle_limits_refuse_and_are_never_stretched() -> None:
 def test_spline_overshoot_is_checked_against_angle_limits() -> None:
     # A spline through 0, 40, 40.5 overshoots 40.5 between the last two keys.
     seq = Sequence.from_dict(
-        {"keyframes": [{"t": 0, "pitch": 0}, {"t": 2, "pitch": 40, "ease": "spline"}, {"t": 6, "pitch": 45, "ease": "spline"}, {"t": 6.2, "pitch": 45, "ease": "spline"}]}
+        {
+            "keyframes": [
+                {"t": 0, "pitch": 0},
+                {"t": 2, "pitch": 40, "ease": "spline"},
+                {"t": 6, "pitch": 45, "ease": "spline"},
+                {"t": 6.2, "pitch": 45, "ease": "spline"},
+            ]
+        }
     )
     p = plan(seq)
     peak = max(p.sample(t / 100).pose.pitch for t in range(621))  # type: ignore[union-attr]

@@ -9,13 +9,22 @@ import pytest
 
 from djir.motion import MotionFileError, Sequence
 
-GOOD = '{"keyframes": [{"t": 0, "yaw": 0, "pitch": 0}, {"t": 4, "yaw": 60, "pitch": -20, "ease": "in-out"}, {"t": 8, "yaw": 0, "pitch": 0, "shutter": true}]}'
+GOOD = (
+    '{"keyframes": [{"t": 0, "yaw": 0, "pitch": 0}, {"t": 4, "yaw": 60, "pitch": -20, "ease": "in-out"},'
+    ' {"t": 8, "yaw": 0, "pitch": 0, "shutter": true}]}'
+)
 
 BAD = [
     # (text, line, keyframe, field, words)
     ('{"keyframes": [\n{"t": 0, "yaw": 0},\n{"t": 0, "yaw": 1}\n]}', 3, 1, "t", "times must increase"),
     ('{"keyframes": [\n{"t": 0, "yaw": 0},\n{"t": 1, "yaw": "x"}\n]}', 3, 1, "yaw", "not an angle"),
-    ('{"keyframes": [\n{"t": 0, "yaw": 0},\n{"t": 1, "yaw": 1, "ease": "bounce"}\n]}', 3, 1, "ease", "linear, in-out, spline"),
+    (
+        '{"keyframes": [\n{"t": 0, "yaw": 0},\n{"t": 1, "yaw": 1, "ease": "bounce"}\n]}',
+        3,
+        1,
+        "ease",
+        "linear, in-out, spline",
+    ),
     ('{"keyframes": [\n{"t": 0, "yaw": 0},\n{"t": 1, "yaww": 1}\n]}', 3, 1, "yaww", "unknown key"),
     ('{"keyframes": [\n{"yaw": 0}\n]}', 2, 0, "t", "missing"),
     ('{"keyframes": [\n{"t": -1, "yaw": 0}\n]}', 2, 0, "t", "not a time"),

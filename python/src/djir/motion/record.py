@@ -10,17 +10,22 @@ from __future__ import annotations
 import datetime
 import math
 from collections.abc import Awaitable, Callable
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
 from ..errors import FieldRangeError
 from .executor import LoopTime, Timebase
+from .planner import DEFAULT_LIMITS, STEP_S, AxisLimits, MotionLimits, plan
 from .pose import wrap180
 from .sequence import Keyframe, Sequence
 
 if TYPE_CHECKING:
     from ..client.gimbal import Gimbal
 
-__all__ = ["Recorder", "record"]
+__all__ = ["Recorder", "record", "RECORDING_MAX"]
+
+#: The most a recording's own limits may allow (deg/s, deg/s²).
+RECORDING_MAX = {"speed": 360.0, "accel": 3000.0}
 
 
 class Recorder:
@@ -52,14 +57,27 @@ class Recorder:
         return kf
 
     def sequence(self, name: str | None = None) -> Sequence:
+        """The recording as a sequence. Its ``limits`` admit the motion it captured (the
+        gimbal made it; hand moves and reading steps of 0.1° can out-accelerate the
+        defaults), at least the defaults and at most :data:`RECORDING_MAX`."""
         if not self.keyframes:
             raise FieldRangeError("recording", 0, "at least one sample")
-        return Sequence(
+        seq = Sequence(
             tuple(self.keyframes),
             name=name,
             yaw_wrap="continuous",
             recorded={"rate_hz": self.rate_hz, "started": self.started, "samples": len(self.keyframes)},
         )
+        free = MotionLimits(*(AxisLimits(1e9, 1e9),) * 3)
+        peaks = plan(seq, free).peaks
+        limits: dict[str, dict[str, float]] = {}
+        for axis, pk in peaks.items():
+            base = DEFAULT_LIMITS[axis]
+            speed = min(RECORDING_MAX["speed"], max(base.speed, math.ceil(pk["speed"] * 1.1)))
+            accel = min(RECORDING_MAX["accel"], max(base.accel, math.ceil(pk["accel"] * 1.1 / STEP_S) * STEP_S))
+            if speed != base.speed or accel != base.accel:
+                limits[axis] = {"speed": float(speed), "accel": round(float(accel), 3)}
+        return replace(seq, limits=limits)
 
 
 async def record(
