@@ -33,7 +33,7 @@ from djir.motion.record import record
 
 ACCEL, LAG = 720.0, 0.04
 CONFIG = EmulatorConfig(accel_limit_dps2=ACCEL, response_lag_s=LAG)
-SPLINE = {
+SPLINE: dict[str, Any] = {
     "name": "bench spline",
     "keyframes": [
         {"t": 0, "yaw": 0, "pitch": 0},
@@ -75,9 +75,7 @@ class Rig:
         self.hbus.shutdown()
 
 
-def time_shift(
-    p: Any, true: list[tuple[float, float, float]], lo: float, hi: float
-) -> float:
+def time_shift(p: Any, true: list[tuple[float, float, float]], lo: float, hi: float) -> float:
     """The shift tau (s) minimising the squared distance between true(t) and plan(t - tau)."""
     window = [x for x in true if lo <= x[0] <= hi]
 
@@ -126,26 +124,15 @@ async def bench_spline(latency: float = LAG, check: bool = True) -> None:
         for t, y, pi in true:
             if t <= p.duration:
                 pose = p.sample(t).pose
-                assert (
-                    pose is not None and pose.yaw is not None and pose.pitch is not None
-                )
+                assert pose is not None and pose.yaw is not None and pose.pitch is not None
                 errs.append(math.hypot(wrap180(pose.yaw - y), pose.pitch - pi))
         rms = math.sqrt(sum(e * e for e in errs) / len(errs))
         end_pose = p.end_pose()
-        assert (
-            end_pose is not None
-            and end_pose.yaw is not None
-            and end_pose.pitch is not None
-        )
-        end_err = math.hypot(
-            wrap180(end_pose.yaw - end.yaw), end_pose.pitch - end.pitch
-        )
+        assert end_pose is not None and end_pose.yaw is not None and end_pose.pitch is not None
+        end_err = math.hypot(wrap180(end_pose.yaw - end.yaw), end_pose.pitch - end.pitch)
         # keyframe times: the time shift that best aligns the true path with the plan
         # around each keyframe (+-0.5 s; the last: the second before it), in 1 ms steps
-        offsets = [
-            time_shift(p, true, k["t"] - 0.5, min(k["t"] + 0.5, p.duration))
-            for k in SPLINE["keyframes"][1:]
-        ]
+        offsets = [time_shift(p, true, k["t"] - 0.5, min(k["t"] + 0.5, p.duration)) for k in SPLINE["keyframes"][1:]]
         reached = p.duration + offsets[-1]
         worst = max(offsets, key=abs)
         if not check:
@@ -187,12 +174,8 @@ async def bench_timelapse() -> None:
             nonlocal good, worst
             st = rig.emu.state
             assert s.pose.yaw is not None and s.pose.pitch is not None
-            off = max(
-                abs(st.attitude.yaw - s.pose.yaw), abs(st.attitude.pitch - s.pose.pitch)
-            )
-            still = (
-                st.velocity.yaw == 0 and st.velocity.pitch == 0 and st.motion == "idle"
-            )
+            off = max(abs(st.attitude.yaw - s.pose.yaw), abs(st.attitude.pitch - s.pose.pitch))
+            still = st.velocity.yaw == 0 and st.velocity.pitch == 0 and st.motion == "idle"
             worst = max(worst, off)
             good += off <= 0.1 and still
 
@@ -205,9 +188,7 @@ async def bench_timelapse() -> None:
             on_shot=on_shot,
         )
         photos = rig.emu.state.photos
-        print(
-            f"timelapse: {len(res.shots)} shots, {photos} photos taken, worst offset at shutter {worst:.3f}°"
-        )
+        print(f"timelapse: {len(res.shots)} shots, {photos} photos taken, worst offset at shutter {worst:.3f}°")
         verdict(
             "timelapse: shutters sent still within 0.1°",
             f"{good}/50",
@@ -233,9 +214,7 @@ async def bench_replay() -> None:
             a = rig.emu.state.attitude
             original.append((kf.t, a.yaw, a.pitch))
 
-        rec = await record(
-            rig.g, 30.0, rate_hz=20, timebase=tb, before_sample=stick, on_sample=keep
-        )
+        rec = await record(rig.g, 30.0, rate_hz=20, timebase=tb, before_sample=stick, on_sample=keep)
         clock.advance(1.0)
         p = plan(rec)
         t0: list[float] = []
@@ -266,9 +245,7 @@ async def bench_replay() -> None:
                 errs.append(math.hypot(wrap180(got[0] - y), got[1] - pi))
         rms = math.sqrt(sum(e * e for e in errs) / len(errs))
         span = max(o[1] for o in original) - min(o[1] for o in original)
-        print(
-            f"replay: {len(rec.keyframes)} samples over 30 s (yaw span {span:.0f}°), {len(errs)} compared"
-        )
+        print(f"replay: {len(rec.keyframes)} samples over 30 s (yaw span {span:.0f}°), {len(errs)} compared")
         verdict(
             "replay of a 30 s recording: RMS",
             f"{rms:.3f}°",
@@ -302,9 +279,7 @@ async def bench_cancel(n: int = 20) -> None:
             lat.append(time.perf_counter() - t)
             assert not rig.emu.state.speed_control
         p50, worst = statistics.median(lat), max(lat)
-        print(
-            f"cancel to release (zero speed + release acknowledged), real time, n={n}: p50 {p50 * 1000:.1f} ms"
-        )
+        print(f"cancel to release (zero speed + release acknowledged), real time, n={n}: p50 {p50 * 1000:.1f} ms")
         verdict(
             "cancel to release, worst",
             f"{worst * 1000:.1f} ms",
@@ -320,9 +295,7 @@ async def main() -> int:
     await bench_replay()
     await bench_cancel()
     missed = [label for label, ok in results if not ok]
-    print(
-        f"motion: {'all targets met' if not missed else 'MISSED: ' + '; '.join(missed)}"
-    )
+    print(f"motion: {'all targets met' if not missed else 'MISSED: ' + '; '.join(missed)}")
     return 1 if missed else 0
 
 
