@@ -9,9 +9,7 @@ release control before the process exits 130.
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
-import signal
 import sys
 from collections.abc import Awaitable, Callable, Iterator
 from pathlib import Path
@@ -37,7 +35,7 @@ from ..motion import (
 from ..motion.executor import MotionAbortedError, check_options
 from ..motion.lapse import Shot, ShotResult, panorama_poses, shoot, timelapse_poses
 from ..motion.record import Recorder, record
-from ._exit import CliError, ExitCode, usage_error
+from ._exit import CliError, ExitCode, Terminated, usage_error
 from ._output import dumps, emit, kv_table
 from ._session import run
 from ._settings import Settings, get_settings, global_options
@@ -70,41 +68,23 @@ def _pose_option(text: str, option: str) -> Pose:
 
 
 def _motion_run(settings: Settings, body: Callable[[Gimbal], Awaitable[T]]) -> T:
-    """:func:`run` with SIGTERM turned into cancellation (so the motion releases) and the
+    """:func:`run` (which turns SIGTERM into cancellation, so the motion releases) with the
     motion errors mapped to exit codes."""
 
     async def guarded(g: Gimbal) -> T:
-        task = asyncio.current_task()
-        loop = asyncio.get_running_loop()
-        terminated = []
-
-        def on_term() -> None:
-            terminated.append(True)
-            if task is not None:
-                task.cancel()
-
-        installed = False
-        with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
-            loop.add_signal_handler(signal.SIGTERM, on_term)
-            installed = True
         try:
             return await body(g)
-        except asyncio.CancelledError:
-            if terminated:
-                raise Interrupted("terminated (SIGTERM): motion stopped, control released") from None
-            raise
         except (MotionFileError, PlanLimitError, PresetNotFoundError, PresetFileError) as exc:
             raise usage_error(str(exc)) from None
         except MotionAbortedError as exc:
             raise CliError(str(exc)) from None
-        finally:
-            if installed:
-                loop.remove_signal_handler(signal.SIGTERM)
 
     try:
         return run(settings, guarded)
     except KeyboardInterrupt:
         raise Interrupted("interrupted: motion stopped, control released") from None
+    except Terminated:
+        raise Terminated("terminated (SIGTERM): motion stopped, control released") from None
 
 
 # --- progress ---------------------------------------------------------------------------------
@@ -485,7 +465,7 @@ def record_cmd(file: str, duration: float, rate: float, focus: bool) -> None:
 
     try:
         obj = _motion_run(settings, body)
-    except Interrupted:
+    except (Interrupted, Terminated):
         click.echo(f"djir: stopped early; {len(rec.keyframes)} samples saved to {file}", err=True)
         raise
     emit(settings, obj, f"recorded {obj['samples']} samples ({obj['duration']:g} s) to {file}")
