@@ -41,6 +41,7 @@ test-c:
 ## Regenerate vectors/*.json from the Python reference (review the diff, then commit).
 vectors: setup
 	$(PY) python/tools/gen_vectors.py vectors
+	$(PY) python/tools/gen_motion_vectors.py vectors
 
 bench: setup
 	$(PY) bench/run.py
