@@ -135,7 +135,7 @@ def speed_cmd(settings: Settings, yaw: float, roll: float, pitch: float, duratio
         start = time.monotonic()
         async with g.speed_stream(rate) as stream:
             stream.set(yaw=yaw, roll=roll, pitch=pitch)
-            await stream.wait(duration)  # raises at once if the stream fails
+            await stream.wait_failed(duration)  # raises at once if the stream fails
         elapsed = time.monotonic() - start
         return {
             "speed": {"yaw": yaw, "roll": roll, "pitch": pitch},
