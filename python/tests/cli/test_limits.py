@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib
 import re
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import click
@@ -23,6 +24,8 @@ NOT_API: dict[str, str] = {
     "--bitrate": "the CAN bit rate python-can sets; the gimbal's is 1000000",
     "--verbose": "a count of -v flags",
     "decode --max-len": "an offline decoder setting (no gimbal involved)",
+    "timelapse --from": "a shot index: checked against the number of shots (exit 2)",
+    "pano --from": "a shot index: checked against the number of shots (exit 2)",
 }
 #: Commands whose numeric options are all checked by what they fill, not by an API call.
 OWN_CHECK: dict[str, str] = {
@@ -41,6 +44,12 @@ BASE: dict[str, list[str]] = {
     "param set": ["parameter_table=0"],
     "limits set": ["--yaw-max", "10"],
     "stiffness set": ["--pitch", "50"],
+    "run": [str(Path(__file__).resolve().parents[3] / "examples" / "motion" / "pan.json")],
+    "replay": [str(Path(__file__).resolve().parents[3] / "examples" / "motion" / "pan.json")],
+    "record": ["take.json", "--for", "1"],
+    "preset goto": ["door", "--presets", str(Path(__file__).resolve().parent / "data" / "presets.json")],
+    "timelapse": ["--start", "yaw=0", "--end", "yaw=1", "--shots", "2", "--interval", "0"],
+    "pano": ["--rows", "1", "--cols", "1", "--fov", "1x1"],
 }
 #: The global options are the same objects on every command: probe them on one.
 GLOBAL = {"--timeout", "--slcan-wait", "--bitrate", "--verbose"}

@@ -154,4 +154,5 @@ CODEC_OPTIONS: dict[str, tuple[str, str]] = {
     "stiffness set --roll": ("djir.protocol.commands:SetMotorStiffness", "roll"),
     "stiffness set --yaw": ("djir.protocol.commands:SetMotorStiffness", "yaw"),
     "focus set POSITION": ("djir.protocol.commands:FocusSetPosition", "position"),
+    "preset goto --time": ("djir.protocol.commands:PositionControl", "time_for_action"),
 }

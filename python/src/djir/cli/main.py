@@ -50,7 +50,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "limits": ("angles_cmds:limits_group", "Angle limits, in whole degrees (magnitudes)."),
     "move": ("move_cmds:move_cmd", "Move to angles (or by them with --relative); axes not given do not move."),
     "orientation": ("mode_cmds:orientation_cmd", "Landscape/portrait orientation (0E/0D)."),
-    "pano": ("motion_cmds:pano_cmd", "Panorama: a ROWS x COLS grid from the field of view and overlap, serpentine."),
+    "pano": ("motion_cmds:pano_cmd", "Panorama: a ROWS x COLS grid of shots, serpentine."),
     "param": ("param_cmds:param_group", "User parameters (0E/0B, 0E/0C): documented ones by name, any ID raw."),
     "preset": ("motion_cmds:preset_group", "Named positions: save the current attitude, go back to it, list, delete."),
     "push": (
@@ -58,7 +58,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "Parameter push (0E/08): on, off, or listen (enable, print pushes, disable at the end).",
     ),
     "recenter": ("mode_cmds:recenter_cmd", "Recenter the gimbal (0E/0E FE 01)."),
-    "record": ("motion_cmds:record_cmd", "Record the attitude while you move the gimbal into FILE (a sequence)."),
+    "record": (
+        "motion_cmds:record_cmd",
+        "Record the attitude while you move the gimbal (by hand or joystick) into FILE.",
+    ),
     "replay": ("motion_cmds:replay_cmd", "Replay a recording FILE (from `djir record`) with its timing."),
     "run": ("motion_cmds:run_cmd", "Run a keyframe sequence FILE (docs/motion.md); Ctrl-C stops and releases."),
     "selfie": ("mode_cmds:selfie_cmd", "Selfie: turn the camera towards the operator (0E/0E FE 02)."),

@@ -36,8 +36,9 @@ from ..motion.executor import MotionAbortedError, check_options
 from ..motion.lapse import Shot, ShotResult, panorama_poses, shoot, timelapse_poses
 from ..motion.record import Recorder, record
 from ._exit import CliError, ExitCode, Terminated, usage_error
+from ._limits import ApiRange, cli_range
 from ._output import dumps, emit, kv_table
-from ._session import run
+from ._session import run, validate
 from ._settings import Settings, get_settings, global_options
 
 if TYPE_CHECKING:
@@ -46,6 +47,21 @@ if TYPE_CHECKING:
 __all__ = ["COMMANDS"]
 
 T = TypeVar("T")
+
+
+def _api(module: str, lo: str, hi: str, unit: str = "", *, integer: bool = False, min_open: bool = False) -> ApiRange:
+    """An option range from the motion API's own constants (imported when first needed)."""
+
+    def bounds() -> tuple[float, float]:
+        import importlib
+
+        mod = importlib.import_module(module)
+        return (float(getattr(mod, lo)), float(getattr(mod, hi)))
+
+    return ApiRange(bounds, unit=unit, source=f"{module}:{lo},{hi}", integer=integer, min_open=min_open)
+
+
+_EXE, _LAPSE, _REC = "djir.motion.executor", "djir.motion.lapse", "djir.motion.record"
 
 
 class Interrupted(CliError):
@@ -170,7 +186,15 @@ def preset_save(name: str, pose_text: str | None, presets_path: str | None) -> N
 
 @preset_group.command("goto")
 @click.argument("name")
-@click.option("--time", "duration", type=float, default=2.0, show_default=True, metavar="SECONDS", help="0..25.5 s.")
+@click.option(
+    "--time",
+    "duration",
+    type=float,
+    default=2.0,
+    show_default=True,
+    metavar="SECONDS",
+    help="Time for the move, 0..25.5 s.",
+)
 @click.option("--wait", "-w", is_flag=True, help="Return when the move is over, and print where it is.")
 @_presets_option
 @global_options(subcommand=True)
@@ -182,8 +206,9 @@ def preset_goto(name: str, duration: float, wait: bool, presets_path: str | None
         pose = store.get(name)
     except (PresetNotFoundError, PresetFileError, FieldRangeError) as exc:
         raise usage_error(str(exc)) from None
-    if not 0.0 <= duration <= 25.5:
-        raise usage_error(f"invalid value for --time: {duration:g} is out of range (allowed: 0..25.5 s)")
+    from ..protocol.commands import PositionControl
+
+    validate(lambda: PositionControl(time_for_action=duration), {"time_for_action": "--time"})
 
     async def body(g: Gimbal) -> dict[str, Any]:
         from ..motion import goto_preset
@@ -348,13 +373,20 @@ def _sequence_options(f: Callable[..., Any]) -> Callable[..., Any]:
             click.option("--stretch", is_flag=True, help="Lengthen segments that exceed speed/accel limits."),
             click.option(
                 "--latency",
-                type=float,
+                type=_api(_EXE, "MIN_LATENCY_S", "MAX_LATENCY_S", "s"),
                 default=0.0,
                 show_default=True,
                 metavar="SECONDS",
                 help="How long the gimbal takes to act on a speed command (feed-forward look-ahead).",
             ),
-            click.option("--rate", type=float, default=50.0, show_default=True, metavar="HZ", help="Control rate."),
+            click.option(
+                "--rate",
+                type=_api(_EXE, "MIN_RATE_HZ", "MAX_RATE_HZ", "Hz"),
+                default=50.0,
+                show_default=True,
+                metavar="HZ",
+                help="Control rate.",
+            ),
             click.option("--no-lead-in", is_flag=True, help="Do not move to the first keyframe's pose first."),
             click.option("--no-camera", is_flag=True, help="Do not send the keyframes' shutter/record actions."),
         ]
@@ -422,8 +454,22 @@ def replay_cmd(
 
 @click.command("record")
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option("--for", "duration", type=float, required=True, metavar="SECONDS", help="How long to record.")
-@click.option("--rate", type=float, default=20.0, show_default=True, metavar="HZ", help="Samples per second (1..100).")
+@click.option(
+    "--for",
+    "duration",
+    type=_api(_REC, "MIN_DURATION_S", "MAX_DURATION_S", "s", min_open=True),
+    required=True,
+    metavar="SECONDS",
+    help="How long to record.",
+)
+@click.option(
+    "--rate",
+    type=_api(_REC, "MIN_RATE_HZ", "MAX_RATE_HZ", "Hz"),
+    default=20.0,
+    show_default=True,
+    metavar="HZ",
+    help="Samples per second.",
+)
 @click.option("--focus", is_flag=True, help="Record the focus motor's position too.")
 @global_options(subcommand=True)
 def record_cmd(file: str, duration: float, rate: float, focus: bool) -> None:
@@ -532,13 +578,38 @@ def _shoot_cmd(
 
 _shoot_options = [
     click.option(
-        "--settle", type=float, default=0.5, show_default=True, metavar="SECONDS", help="Wait after each move."
+        "--settle",
+        type=_api(_LAPSE, "MIN_SETTLE_S", "MAX_SETTLE_S", "s"),
+        default=0.5,
+        show_default=True,
+        metavar="SECONDS",
+        help="Wait after each move.",
     ),
     click.option(
-        "--tolerance", type=float, default=0.1, show_default=True, metavar="DEG", help="How still before the shutter."
+        "--tolerance",
+        type=_api(_LAPSE, "MIN_TOLERANCE", "MAX_TOLERANCE", "deg"),
+        default=0.1,
+        show_default=True,
+        metavar="DEG",
+        help="How still before the shutter.",
     ),
-    click.option("--speed", type=float, default=30.0, show_default=True, metavar="DEG/S", help="Speed of each move."),
-    click.option("--from", "start_at", type=int, default=0, show_default=True, metavar="K", help="Resume at shot K."),
+    click.option(
+        "--speed",
+        type=_api(_LAPSE, "MIN_MOVE_SPEED", "MAX_MOVE_SPEED", "deg/s"),
+        default=30.0,
+        show_default=True,
+        metavar="DEG/S",
+        help="Speed of each move.",
+    ),
+    click.option(
+        "--from",
+        "start_at",
+        type=cli_range(0, 100_000, why="checked against the number of shots", integer=True),
+        default=0,
+        show_default=True,
+        metavar="K",
+        help="Resume at shot K (0 = the first).",
+    ),
     click.option("--no-camera", is_flag=True, help="Move and settle but send no shutter."),
 ]
 
@@ -556,8 +627,16 @@ def _with(options: list[Any]) -> Callable[[Callable[..., Any]], Callable[..., An
 @click.option("--start", "start", required=True, metavar="AXIS=DEG,..", help="First shot's pose, e.g. yaw=-40,pitch=0.")
 @click.option("--via", "via", multiple=True, metavar="AXIS=DEG,..", help="Poses on the way (repeatable).")
 @click.option("--end", "end", required=True, metavar="AXIS=DEG,..", help="Last shot's pose.")
-@click.option("--shots", type=int, required=True, help="Number of shots (>= 2).")
-@click.option("--interval", type=float, required=True, metavar="SECONDS", help="From one shot's start to the next.")
+@click.option(
+    "--shots", type=_api(_LAPSE, "MIN_SHOTS", "MAX_SHOTS", integer=True), required=True, help="Number of shots."
+)
+@click.option(
+    "--interval",
+    type=_api(_LAPSE, "MIN_INTERVAL_S", "MAX_INTERVAL_S", "s"),
+    required=True,
+    metavar="SECONDS",
+    help="From one shot's start to the next.",
+)
 @_with(_shoot_options)
 @global_options(subcommand=True)
 def timelapse_cmd(
@@ -572,8 +651,10 @@ def timelapse_cmd(
     start_at: int,
     no_camera: bool,
 ) -> None:
-    """Motionlapse: SHOTS shots from --start to --end (through --via), each after the
-    gimbal is verified still; resumable with --from K."""
+    """Motionlapse: SHOTS shots from --start to --end, each verified still.
+
+    Through --via poses if given; each shot after the gimbal is verified still from its
+    attitude; resumable with --from K."""
     settings = get_settings()
     positions = [_pose_option(start, "--start"), *(_pose_option(v, "--via") for v in via), _pose_option(end, "--end")]
     try:
@@ -594,13 +675,28 @@ def timelapse_cmd(
 
 
 @click.command("pano")
-@click.option("--rows", type=int, required=True, help="Rows of the grid.")
-@click.option("--cols", type=int, required=True, help="Columns of the grid.")
+@click.option(
+    "--rows", type=_api(_LAPSE, "MIN_ROWS", "MAX_ROWS", integer=True), required=True, help="Rows of the grid."
+)
+@click.option(
+    "--cols", type=_api(_LAPSE, "MIN_COLS", "MAX_COLS", integer=True), required=True, help="Columns of the grid."
+)
 @click.option("--fov", required=True, metavar="HxV", help="The lens's field of view in degrees, e.g. 60x40.")
-@click.option("--overlap", type=float, default=0.3, show_default=True, help="Overlap between neighbours, 0..0.95.")
+@click.option(
+    "--overlap",
+    type=_api(_LAPSE, "MIN_OVERLAP", "MAX_OVERLAP"),
+    default=0.3,
+    show_default=True,
+    help="Overlap between neighbours (a fraction).",
+)
 @click.option("--center", metavar="AXIS=DEG,..", help="Centre of the grid (default yaw=0,pitch=0).")
 @click.option(
-    "--interval", type=float, default=0.0, show_default=True, metavar="SECONDS", help="Minimum time per shot."
+    "--interval",
+    type=_api(_LAPSE, "MIN_INTERVAL_S", "MAX_INTERVAL_S", "s"),
+    default=0.0,
+    show_default=True,
+    metavar="SECONDS",
+    help="Minimum time per shot.",
 )
 @click.option("--dry-run", is_flag=True, help="Print the grid; no gimbal needed.")
 @_with(_shoot_options)
@@ -619,8 +715,10 @@ def pano_cmd(
     start_at: int,
     no_camera: bool,
 ) -> None:
-    """Panorama: a ROWS x COLS grid stepped by the field of view less the overlap,
-    shot in serpentine order, top row first."""
+    """Panorama: a ROWS x COLS grid of shots, serpentine.
+
+    The grid steps by the field of view less the overlap, top row first, left to right
+    then right to left; each shot after the gimbal is verified still."""
     settings = get_settings()
     try:
         h_text, _, v_text = fov.lower().partition("x")

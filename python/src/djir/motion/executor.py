@@ -356,9 +356,13 @@ def execute(
     return Execution(gimbal, plan, opts, on_progress)
 
 
+#: Control rate bounds (Hz) and the latency look-ahead bounds (s) of :func:`execute`.
+MIN_RATE_HZ, MAX_RATE_HZ = 10.0, 100.0
+MIN_LATENCY_S, MAX_LATENCY_S = 0.0, 0.5
+
 _RANGES = {
-    "rate_hz": (10.0, 100.0),
-    "latency": (0.0, 0.5),
+    "rate_hz": (MIN_RATE_HZ, MAX_RATE_HZ),
+    "latency": (MIN_LATENCY_S, MAX_LATENCY_S),
     "gain": (0.0, 20.0),
     "settle_tolerance": (0.01, 10.0),
     "settle_timeout": (0.0, 60.0),

@@ -24,6 +24,17 @@ if TYPE_CHECKING:
 __all__ = ["timelapse_poses", "panorama_poses", "shoot", "Shot", "ShotResult", "NotStillError"]
 
 
+#: Bounds of the shot functions' arguments (the CLI takes its option ranges from here).
+MIN_SHOTS, MAX_SHOTS = 2, 100_000
+MIN_ROWS, MAX_ROWS = 1, 100
+MIN_COLS, MAX_COLS = 1, 360
+MIN_OVERLAP, MAX_OVERLAP = 0.0, 0.9
+MIN_INTERVAL_S, MAX_INTERVAL_S = 0.0, 86400.0
+MIN_SETTLE_S, MAX_SETTLE_S = 0.0, 60.0
+MIN_TOLERANCE, MAX_TOLERANCE = 0.01, 10.0
+MIN_MOVE_SPEED, MAX_MOVE_SPEED = 0.5, 180.0
+
+
 class NotStillError(MotionAbortedError):
     """The gimbal did not come to rest at a shot's pose within the settle timeout."""
 
@@ -65,7 +76,7 @@ def timelapse_poses(positions: list[Pose], shots: int) -> list[Pose]:
     """``shots`` poses from the first position to the last, through the others, with the
     same number of steps on every leg (the first and last shots exactly at the ends).
     Each position must give the same axes."""
-    _check_count("shots", shots, 2, 100_000)
+    _check_count("shots", shots, MIN_SHOTS, MAX_SHOTS)
     if len(positions) < 2:
         raise FieldRangeError("positions", len(positions), "at least 2 positions (start and end)")
     axes = set(positions[0].axes())
@@ -101,13 +112,13 @@ def panorama_poses(
     """A ``rows`` x ``cols`` grid around ``center`` (default yaw 0, pitch 0), stepping
     ``fov * (1 - overlap)`` degrees, top row first, serpentine (left to right, then right
     to left, ...), so consecutive shots are always neighbours."""
-    _check_count("rows", rows, 1, 100)
-    _check_count("cols", cols, 1, 360)
+    _check_count("rows", rows, MIN_ROWS, MAX_ROWS)
+    _check_count("cols", cols, MIN_COLS, MAX_COLS)
     for name, v, hi in (("fov_h", fov_h, 180.0), ("fov_v", fov_v, 180.0)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= hi:
             raise FieldRangeError(name, v, f"0 < degrees <= {hi:g}")
-    if isinstance(overlap, bool) or not isinstance(overlap, (int, float)) or not 0 <= overlap < 0.95:
-        raise FieldRangeError("overlap", overlap, "a fraction 0..0.95")
+    if isinstance(overlap, bool) or not isinstance(overlap, (int, float)) or not MIN_OVERLAP <= overlap <= MAX_OVERLAP:
+        raise FieldRangeError("overlap", overlap, f"a fraction {MIN_OVERLAP:g}..{MAX_OVERLAP:g}")
     cy = center.yaw if center is not None and center.yaw is not None else 0.0
     cp = center.pitch if center is not None and center.pitch is not None else 0.0
     sy = fov_h * (1 - overlap)
@@ -157,11 +168,11 @@ async def shoot(
         raise FieldRangeError("poses", 0, "at least one pose")
     _check_count("start_at", start_at, 0, len(poses) - 1)
     for name, v, lo, hi in (
-        ("interval", interval, 0.0, 86400.0),
-        ("settle", settle, 0.0, 60.0),
-        ("tolerance", tolerance, 0.01, 10.0),
+        ("interval", interval, MIN_INTERVAL_S, MAX_INTERVAL_S),
+        ("settle", settle, MIN_SETTLE_S, MAX_SETTLE_S),
+        ("tolerance", tolerance, MIN_TOLERANCE, MAX_TOLERANCE),
         ("settle_timeout", settle_timeout, 0.05, 600.0),
-        ("speed", speed, 0.5, 180.0),
+        ("speed", speed, MIN_MOVE_SPEED, MAX_MOVE_SPEED),
     ):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not lo <= v <= hi:
             raise FieldRangeError(name, v, f"{lo:g}..{hi:g}")

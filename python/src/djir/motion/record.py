@@ -24,6 +24,9 @@ if TYPE_CHECKING:
 
 __all__ = ["Recorder", "record", "RECORDING_MAX"]
 
+#: Sampling rate bounds (Hz) and the longest recording (s).
+MIN_RATE_HZ, MAX_RATE_HZ = 1.0, 100.0
+MIN_DURATION_S, MAX_DURATION_S = 0.0, 86400.0  # more than the minimum, at most the maximum
 #: The most a recording's own limits may allow (deg/s, deg/s²).
 RECORDING_MAX = {"speed": 360.0, "accel": 3000.0}
 
@@ -32,8 +35,12 @@ class Recorder:
     """Collects samples; :meth:`sequence` turns them into a :class:`Sequence`."""
 
     def __init__(self, rate_hz: float = 20.0, *, focus: bool = False) -> None:
-        if isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float)) or not 1.0 <= rate_hz <= 100.0:
-            raise FieldRangeError("rate_hz", rate_hz, "1..100 Hz")
+        if (
+            isinstance(rate_hz, bool)
+            or not isinstance(rate_hz, (int, float))
+            or not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ
+        ):
+            raise FieldRangeError("rate_hz", rate_hz, f"{MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
         self.rate_hz = float(rate_hz)
         self.focus = focus
         self.keyframes: list[Keyframe] = []
@@ -94,8 +101,8 @@ async def record(
     """Record for ``duration`` seconds at ``rate_hz``. ``before_sample(t)`` runs before each
     sample (a test or benchmark moves the gimbal there); ``recorder`` lets an interrupted
     caller keep what was recorded so far."""
-    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0 < duration <= 86400:
-        raise FieldRangeError("duration", duration, "0 < seconds <= 86400")
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) or not 0 < duration <= MAX_DURATION_S:
+        raise FieldRangeError("duration", duration, f"0 < seconds <= {MAX_DURATION_S:g}")
     rec = recorder or Recorder(rate_hz, focus=focus)
     tb = timebase or LoopTime()
     period = 1.0 / rec.rate_hz
