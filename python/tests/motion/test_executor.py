@@ -217,3 +217,17 @@ async def test_bad_options_are_refused_before_anything_is_sent(gimbal: Gimbal, e
     with pytest.raises(TypeError, match="Plan"):
         execute(gimbal, Sequence.from_dict(SPLINE))  # type: ignore[arg-type]
     assert emulator.stats.commands_handled == before
+
+
+async def test_an_exception_inside_the_iterating_block_stops_and_releases(
+    gimbal: Gimbal, emulator: Emulator, virtual_clock: VirtualClock
+) -> None:
+    p = plan(Sequence.from_dict(SPLINE))
+    with pytest.raises(KeyError, match="boom"):
+        async with execute(gimbal, p, timebase=VirtualTime(virtual_clock)) as run:
+            async for ev in run:
+                if ev.kind == "keyframe" and ev.keyframe == 2:
+                    assert emulator.state.speed_control
+                    raise KeyError("boom")
+    st = emulator.state
+    assert not st.speed_control and st.motion == "idle" and st.photos == 0  # the end's shutter never came
