@@ -34,11 +34,7 @@ extern "C" {
 #endif
 
 /** How the path arrives at a key (the key's segment from the previous key). */
-typedef enum {
-    DJIR_EASE_LINEAR = 0,
-    DJIR_EASE_IN_OUT = 1,
-    DJIR_EASE_SPLINE = 2
-} djir_ease_t;
+typedef enum { DJIR_EASE_LINEAR = 0, DJIR_EASE_IN_OUT = 1, DJIR_EASE_SPLINE = 2 } djir_ease_t;
 
 /** One key of a track: time (s), value (degrees, or focus steps), ease (djir_ease_t). */
 typedef struct {

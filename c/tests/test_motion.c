@@ -41,11 +41,10 @@ int main(void)
             const mv_sample_t *want = &tr->samples[j];
             int rc = djir_motion_sample(tr->keys, tr->n_keys, want->t, &s);
             CHECK_MSG(rc == DJIR_OK, "%s t=%g rc=%d", tr->name, want->t, rc);
-            CHECK_MSG((long)djir_motion_round_milli(s.value) == want->value, "%s t=%.17g value %ld, want %ld",
-                      tr->name, want->t, (long)djir_motion_round_milli(s.value), want->value);
-            CHECK_MSG((long)djir_motion_round_milli(s.velocity) == want->velocity,
-                      "%s t=%.17g velocity %ld, want %ld", tr->name, want->t,
-                      (long)djir_motion_round_milli(s.velocity), want->velocity);
+            CHECK_MSG((long)djir_motion_round_milli(s.value) == want->value, "%s t=%.17g value %ld, want %ld", tr->name,
+                      want->t, (long)djir_motion_round_milli(s.value), want->value);
+            CHECK_MSG((long)djir_motion_round_milli(s.velocity) == want->velocity, "%s t=%.17g velocity %ld, want %ld",
+                      tr->name, want->t, (long)djir_motion_round_milli(s.velocity), want->velocity);
             n_samples++;
         }
     }
