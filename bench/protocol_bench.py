@@ -17,7 +17,10 @@ Usage: ``bench/protocol_bench.py [--size BYTES]`` (each figure is the best of se
 from __future__ import annotations
 
 import argparse
+import os
 import random
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 
@@ -49,6 +52,26 @@ from djir.protocol import (
 
 #: Issue 14's target for typed decode of gimbal traffic fed as CAN frames.
 TARGET_GIMBAL_MBS = 10.0
+#: Issue 14's target for ``import djir.protocol`` (ms).
+TARGET_IMPORT_MS = 60.0
+
+
+def bench_import(runs: int = 7) -> float:
+    """``import djir.protocol`` in a fresh interpreter, by ``-X importtime`` (best of
+    ``runs``; bytecode caching on, as an installed package has it)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    best = float("inf")
+    for _ in range(runs + 1):  # the first run may write the bytecode caches
+        r = subprocess.run(
+            [sys.executable, "-X", "importtime", "-c", "import djir.protocol"],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
+        last = [ln for ln in r.stderr.splitlines() if ln.rstrip().endswith("| djir.protocol")][-1]
+        best = min(best, int(last.split("|")[1]) / 1000)
+    return best
 
 
 def realistic_stream(total: int = 1 << 20, seed: int = 1) -> bytes:
@@ -237,6 +260,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1 << 20, help="stream size in bytes (default 1 MiB)")
     args = parser.parse_args()
+    ms = bench_import()
+    verdict = "PASS" if ms <= TARGET_IMPORT_MS else "FAIL"
+    print(f"protocol: import djir.protocol {ms:.1f} ms (best of 7), target <= {TARGET_IMPORT_MS:.0f} ms: {verdict}")
     frames, nbytes = gimbal_frames(args.size)
     print(f"protocol: gimbal replies and pushes, {nbytes} packet bytes in {len(frames)} CAN frames (1 in 8 foreign)")
     wall1, cpu1, n1 = bench_gimbal_typed(frames, nbytes, 1)
