@@ -200,7 +200,7 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
     target = f"({names[0]},)" if len(names) == 1 else ", ".join(names)
     out += [
         "try:",
-        f"    {target} = {sname}.unpack(data)",
+        f"    {target} = _U{sname}(data)",
         "except struct.error:",
         f'    raise DecodeError(f"{m.name}: payload is {{len(data)}} bytes, expected {n}") from None',
     ]
@@ -231,7 +231,7 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
                     slow.append((b.name, e))
                 elif b.enum is not None:
                     pre.append(f"r_{b.name} = {raw}")
-                    pre.append(f"e_{b.name} = _M_{b.enum}.get(r_{b.name})")
+                    pre.append(f"e_{b.name} = _G_{b.enum}(r_{b.name})")
                     if m.allow_unknown:
                         pre += [f"if e_{b.name} is None:", f"    e_{b.name} = {b.enum}(r_{b.name})"]
                     else:
@@ -249,7 +249,7 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
         lo, hi = f.range
         _, _, wlo, whi = S.WIRE_TYPES[f.wire]
         if f.enum is not None:
-            pre.append(f"e_{f.name} = _M_{f.enum}.get({v})")
+            pre.append(f"e_{f.name} = _G_{f.enum}({v})")
             if f.const is not None:
                 conds.append(f"{v} == {f.const}")
             if m.allow_unknown:
@@ -272,28 +272,30 @@ def _decode_body(m: S.MessageSpec, sname: str) -> list[str]:
         fast.append((f.name, e))
         slow.append((f.name, e))
     out += pre
-    d = "{" + ", ".join(f'"{k}": {e}' for k, e in fast) + "}"
+    # Item stores into the new object's own __dict__: cheaper than assigning a whole dict
+    # (and than one object.__setattr__ per field).
+    build = ["o = _new(cls)", "d = o.__dict__"] + [f'd["{k}"] = {e}' for k, e in fast] + ["return o"]
     kw = ", ".join(f"{k}={e}" for k, e in slow)
     if conds:
         out.append(f"if {' and '.join(conds)}:")
-        out += ["    o = _new(cls)", f"    _set(o, '__dict__', {d})", "    return o"]
+        out += ["    " + x for x in build]
         out.append(f"return cls._build({kw})")
     else:
-        out += ["o = _new(cls)", f"_set(o, '__dict__', {d})", "return o"]
+        out += build
     return out
 
 
 def _dunder_methods(m: S.MessageSpec) -> list[str]:
     fs = m.fields
     params = ", ".join(f"{f.name}: {_py_type(f)} = {_py_default(f)}" for f in fs)
-    d = "{" + ", ".join(f'"{f.name}": {f.name}' for f in fs) + "}"
     mine = "(" + "".join(f"self.{f.name}, " for f in fs) + ")"
     theirs = "(" + "".join(f"other.{f.name}, " for f in fs) + ")"
     rep = ", ".join(f"{f.name}={{self.{f.name}!r}}" for f in fs)
     return [
         "",
         f"    def __init__(self, {params}) -> None:",
-        f"        _set(self, '__dict__', {d})",
+        "        d = self.__dict__",
+        *(f'        d["{f.name}"] = {f.name}' for f in fs),
         "        self.__post_init__()",
         "",
         "    def __repr__(self) -> str:",
@@ -394,7 +396,7 @@ def gen_python() -> str:
         L.append("")
     L.append("")
     for e in S.ENUMS:
-        L.append(f"_M_{e.name} = {e.name}._value2member_map_")
+        L.append(f"_G_{e.name} = {e.name}._value2member_map_.get")
     L.append("")
     for m in S.MESSAGES:
         if m.special is not None:
@@ -404,7 +406,8 @@ def gen_python() -> str:
         base = {"command": "Command", "reply": "Reply", "push": "Push"}[m.kind]
         if m.cls in _MIXINS:
             base += f", {_MIXINS[m.cls]}"
-        L += ["", f"{sname} = struct.Struct({_struct_fmt(m)!r})", "", "", "@codec(frozen=True)"]
+        L += ["", f"{sname} = struct.Struct({_struct_fmt(m)!r})", f"_U{sname} = {sname}.unpack"]
+        L += ["", "", "@codec(frozen=True)"]
         L.append(f"class {m.cls}({base}):")
         doc = "\n".join(("    " + x) if x else x for x in m.doc.split("\n")).lstrip()
         L.append(f'    """{doc}"""' if "\n" not in m.doc else f'    """{doc}\n    """')

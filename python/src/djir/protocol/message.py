@@ -109,6 +109,7 @@ class Decoded:
 
 #: (cmd_set << 8 | cmd_id) to spec: an int key is cheaper than a tuple on the hot path.
 _BY_KEY = {cs << 8 | ci: spec for (cs, ci), spec in REGISTRY.items()}
+_spec_of = _BY_KEY.get
 _SUCCESS = ReturnCode.SUCCESS
 _LATEST = ReplyLayout.LATEST
 _LEGACY = ReplyLayout.LEGACY
@@ -143,7 +144,7 @@ def decode(packet: Packet, request: tuple[int, int] | None = None) -> Decoded:
                 packet, None, None, None, None, data, None, "bad_payload", "command shorter than CmdSet/CmdID"
             )
         cmd_set, cmd_id, payload = data[0], data[1], data[2:]
-    spec = _BY_KEY.get(cmd_set << 8 | cmd_id)
+    spec = _spec_of(cmd_set << 8 | cmd_id)
     if spec is None:
         return Decoded(packet, cmd_set, cmd_id, None, layout, payload, None, "unknown_command", "not in the registry")
     message: Command | Reply

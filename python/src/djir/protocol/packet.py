@@ -55,8 +55,8 @@ _HEADER = struct.Struct("<BHBB3sH")
 class Packet:
     """One framed packet. ``data`` is everything between the CRC16 and the CRC32.
 
-    (Not ``slots``: :func:`packet_from_wire` builds one per received packet by setting its
-    ``__dict__`` at once, half the cost of six slot writes.)
+    (Not ``slots``: :func:`packet_from_wire` and the reassembler build one per received
+    packet by storing into its ``__dict__``, far cheaper than six frozen slot writes.)
     """
 
     data: bytes
@@ -110,7 +110,6 @@ class Packet:
 
 
 _new = object.__new__
-_set = object.__setattr__
 
 
 def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: int, reserved: bytes) -> Packet:
@@ -121,11 +120,13 @@ def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: in
     reassembler's hot path.
     """
     p: Packet = _new(Packet)
-    _set(
-        p,
-        "__dict__",
-        {"data": data, "seq": seq, "cmd_type": cmd_type, "enc": enc, "version": version, "reserved": reserved},
-    )
+    d = p.__dict__
+    d["data"] = data
+    d["seq"] = seq
+    d["cmd_type"] = cmd_type
+    d["enc"] = enc
+    d["version"] = version
+    d["reserved"] = reserved
     return p
 
 

@@ -40,7 +40,6 @@ _RES0 = b"\x00\x00\x00"
 #: and zlib's final inversion turns that 0 into 0xFFFFFFFF. One pass, no unpack.
 _CRC32_RESIDUE = 0xFFFFFFFF
 _new = object.__new__
-_set = object.__setattr__
 _U32 = struct.Struct("<I")
 #: Largest piece of input appended to the buffer at once (see Reassembler.feed).
 _SLICE = 4096
@@ -162,18 +161,13 @@ class Reassembler:
                             stats.skipped_bytes += skip_run
                             skip_run = 0
                         p = _new(Packet)
-                        _set(
-                            p,
-                            "__dict__",
-                            {
-                                "data": buf[i + HEADER_LEN : end - 4],
-                                "seq": seq,
-                                "cmd_type": w1 >> 8,
-                                "enc": w2 & 0xFF,
-                                "version": w1 >> 2 & 0x3F,
-                                "reserved": _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8],
-                            },
-                        )
+                        d = p.__dict__  # item stores: the cheapest way to fill a new object
+                        d["data"] = buf[i + HEADER_LEN : end - 4]
+                        d["seq"] = seq
+                        d["cmd_type"] = w1 >> 8
+                        d["enc"] = w2 & 0xFF
+                        d["version"] = w1 >> 2 & 0x3F
+                        d["reserved"] = _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8]
                         add(p)
                         packets += 1
                         i = end
@@ -222,18 +216,13 @@ class Reassembler:
                     continue
                 verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
                 p = _new(Packet)
-                _set(
-                    p,
-                    "__dict__",
-                    {
-                        "data": buf[i + HEADER_LEN : end - 4],
-                        "seq": seq,
-                        "cmd_type": cmd_type,
-                        "enc": enc,
-                        "version": verlen >> 10,
-                        "reserved": reserved,
-                    },
-                )
+                d = p.__dict__
+                d["data"] = buf[i + HEADER_LEN : end - 4]
+                d["seq"] = seq
+                d["cmd_type"] = cmd_type
+                d["enc"] = enc
+                d["version"] = verlen >> 10
+                d["reserved"] = reserved
                 out.append(p)
                 packets += 1
                 i = end

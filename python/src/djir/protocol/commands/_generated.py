@@ -176,28 +176,29 @@ class RollMode(DjirEnum):
         return 0x7  # bits 5..3 of TLV 0x22
 
 
-_M_ReturnCode = ReturnCode._value2member_map_
-_M_AngleQuery = AngleQuery._value2member_map_
-_M_AngleType = AngleType._value2member_map_
-_M_PushAction = PushAction._value2member_map_
-_M_ControllerType = ControllerType._value2member_map_
-_M_Orientation = Orientation._value2member_map_
-_M_FollowMode = FollowMode._value2member_map_
-_M_ModeAction = ModeAction._value2member_map_
-_M_AutoTuneType = AutoTuneType._value2member_map_
-_M_AutoTuneState = AutoTuneState._value2member_map_
-_M_TrackAction = TrackAction._value2member_map_
-_M_FocusSubCommand = FocusSubCommand._value2member_map_
-_M_FocusCalibration = FocusCalibration._value2member_map_
-_M_FocusResult = FocusResult._value2member_map_
-_M_FocusCalibrationState = FocusCalibrationState._value2member_map_
-_M_CameraCommand = CameraCommand._value2member_map_
-_M_CameraStatusQuery = CameraStatusQuery._value2member_map_
-_M_RecordingState = RecordingState._value2member_map_
-_M_RollMode = RollMode._value2member_map_
+_G_ReturnCode = ReturnCode._value2member_map_.get
+_G_AngleQuery = AngleQuery._value2member_map_.get
+_G_AngleType = AngleType._value2member_map_.get
+_G_PushAction = PushAction._value2member_map_.get
+_G_ControllerType = ControllerType._value2member_map_.get
+_G_Orientation = Orientation._value2member_map_.get
+_G_FollowMode = FollowMode._value2member_map_.get
+_G_ModeAction = ModeAction._value2member_map_.get
+_G_AutoTuneType = AutoTuneType._value2member_map_.get
+_G_AutoTuneState = AutoTuneState._value2member_map_.get
+_G_TrackAction = TrackAction._value2member_map_.get
+_G_FocusSubCommand = FocusSubCommand._value2member_map_.get
+_G_FocusCalibration = FocusCalibration._value2member_map_.get
+_G_FocusResult = FocusResult._value2member_map_.get
+_G_FocusCalibrationState = FocusCalibrationState._value2member_map_.get
+_G_CameraCommand = CameraCommand._value2member_map_.get
+_G_CameraStatusQuery = CameraStatusQuery._value2member_map_.get
+_G_RecordingState = RecordingState._value2member_map_.get
+_G_RollMode = RollMode._value2member_map_.get
 
 
 _S_PositionControl = struct.Struct("<hhhBB")
+_U_S_PositionControl = _S_PositionControl.unpack
 
 
 @codec(frozen=True)
@@ -233,20 +234,15 @@ class PositionControl(Command):
         ignore_pitch: bool = False,
         time_for_action: float = 1.0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "yaw": yaw,
-                "roll": roll,
-                "pitch": pitch,
-                "absolute": absolute,
-                "ignore_yaw": ignore_yaw,
-                "ignore_roll": ignore_roll,
-                "ignore_pitch": ignore_pitch,
-                "time_for_action": time_for_action,
-            },
-        )
+        d = self.__dict__
+        d["yaw"] = yaw
+        d["roll"] = roll
+        d["pitch"] = pitch
+        d["absolute"] = absolute
+        d["ignore_yaw"] = ignore_yaw
+        d["ignore_roll"] = ignore_roll
+        d["ignore_pitch"] = ignore_pitch
+        d["time_for_action"] = time_for_action
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -321,27 +317,22 @@ class PositionControl(Command):
     @classmethod
     def decode(cls, data: bytes) -> PositionControl:
         try:
-            v_yaw, v_roll, v_pitch, v_ctrl, v_time_for_action = _S_PositionControl.unpack(data)
+            v_yaw, v_roll, v_pitch, v_ctrl, v_time_for_action = _U_S_PositionControl(data)
         except struct.error:
             raise DecodeError(f"position_control: payload is {len(data)} bytes, expected 8") from None
         if v_ctrl & 0xF0:
             raise DecodeError(f"position_control: ctrl 0x{v_ctrl:02x} has reserved bits 7..4 set")
         if -1800 <= v_yaw <= 1800 and -1800 <= v_roll <= 1800 and -1800 <= v_pitch <= 1800:
             o = _new(cls)
-            _set(
-                o,
-                "__dict__",
-                {
-                    "yaw": v_yaw / 10,
-                    "roll": v_roll / 10,
-                    "pitch": v_pitch / 10,
-                    "absolute": v_ctrl & 0x01 != 0,
-                    "ignore_yaw": v_ctrl & 0x02 != 0,
-                    "ignore_roll": v_ctrl & 0x04 != 0,
-                    "ignore_pitch": v_ctrl & 0x08 != 0,
-                    "time_for_action": v_time_for_action / 10,
-                },
-            )
+            d = o.__dict__
+            d["yaw"] = v_yaw / 10
+            d["roll"] = v_roll / 10
+            d["pitch"] = v_pitch / 10
+            d["absolute"] = v_ctrl & 0x01 != 0
+            d["ignore_yaw"] = v_ctrl & 0x02 != 0
+            d["ignore_roll"] = v_ctrl & 0x04 != 0
+            d["ignore_pitch"] = v_ctrl & 0x08 != 0
+            d["time_for_action"] = v_time_for_action / 10
             return o
         return cls._build(
             yaw=v_yaw / 10,
@@ -356,6 +347,7 @@ class PositionControl(Command):
 
 
 _S_SpeedControl = struct.Struct("<hhhB")
+_U_S_SpeedControl = _S_SpeedControl.unpack
 
 
 @codec(frozen=True)
@@ -385,17 +377,12 @@ class SpeedControl(Command):
         take_control: bool = True,
         ignore_focal_length: bool = True,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "yaw_speed": yaw_speed,
-                "roll_speed": roll_speed,
-                "pitch_speed": pitch_speed,
-                "take_control": take_control,
-                "ignore_focal_length": ignore_focal_length,
-            },
-        )
+        d = self.__dict__
+        d["yaw_speed"] = yaw_speed
+        d["roll_speed"] = roll_speed
+        d["pitch_speed"] = pitch_speed
+        d["take_control"] = take_control
+        d["ignore_focal_length"] = ignore_focal_length
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -457,24 +444,19 @@ class SpeedControl(Command):
     @classmethod
     def decode(cls, data: bytes) -> SpeedControl:
         try:
-            v_yaw_speed, v_roll_speed, v_pitch_speed, v_ctrl = _S_SpeedControl.unpack(data)
+            v_yaw_speed, v_roll_speed, v_pitch_speed, v_ctrl = _U_S_SpeedControl(data)
         except struct.error:
             raise DecodeError(f"speed_control: payload is {len(data)} bytes, expected 7") from None
         if v_ctrl & 0x77:
             raise DecodeError(f"speed_control: ctrl 0x{v_ctrl:02x} has reserved bits set")
         if -3600 <= v_yaw_speed <= 3600 and -3600 <= v_roll_speed <= 3600 and -3600 <= v_pitch_speed <= 3600:
             o = _new(cls)
-            _set(
-                o,
-                "__dict__",
-                {
-                    "yaw_speed": v_yaw_speed / 10,
-                    "roll_speed": v_roll_speed / 10,
-                    "pitch_speed": v_pitch_speed / 10,
-                    "take_control": v_ctrl & 0x80 != 0,
-                    "ignore_focal_length": v_ctrl & 0x08 != 0,
-                },
-            )
+            d = o.__dict__
+            d["yaw_speed"] = v_yaw_speed / 10
+            d["roll_speed"] = v_roll_speed / 10
+            d["pitch_speed"] = v_pitch_speed / 10
+            d["take_control"] = v_ctrl & 0x80 != 0
+            d["ignore_focal_length"] = v_ctrl & 0x08 != 0
             return o
         return cls._build(
             yaw_speed=v_yaw_speed / 10,
@@ -486,6 +468,7 @@ class SpeedControl(Command):
 
 
 _S_GetAngles = struct.Struct("<B")
+_U_S_GetAngles = _S_GetAngles.unpack
 
 
 @codec(frozen=True)
@@ -499,7 +482,8 @@ class GetAngles(Command):
     query: AngleQuery = AngleQuery.ATTITUDE
 
     def __init__(self, query: AngleQuery = AngleQuery.ATTITUDE) -> None:
-        _set(self, "__dict__", {"query": query})
+        d = self.__dict__
+        d["query"] = query
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -528,18 +512,20 @@ class GetAngles(Command):
     @classmethod
     def decode(cls, data: bytes) -> GetAngles:
         try:
-            (v_query,) = _S_GetAngles.unpack(data)
+            (v_query,) = _U_S_GetAngles(data)
         except struct.error:
             raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 1") from None
-        e_query = _M_AngleQuery.get(v_query)
+        e_query = _G_AngleQuery(v_query)
         if e_query is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"query": e_query})
+            d = o.__dict__
+            d["query"] = e_query
             return o
         return cls._build(query=v_query)
 
 
 _S_AnglesReply = struct.Struct("<BBhhh")
+_U_S_AnglesReply = _S_AnglesReply.unpack
 
 
 @codec(frozen=True)
@@ -562,11 +548,12 @@ class AnglesReply(Reply):
         roll: float = 0.0,
         pitch: float = 0.0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {"return_code": return_code, "data_type": data_type, "yaw": yaw, "roll": roll, "pitch": pitch},
-        )
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["data_type"] = data_type
+        d["yaw"] = yaw
+        d["roll"] = roll
+        d["pitch"] = pitch
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -621,31 +608,27 @@ class AnglesReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> AnglesReply:
         try:
-            v_return_code, v_data_type, v_yaw, v_roll, v_pitch = _S_AnglesReply.unpack(data)
+            v_return_code, v_data_type, v_yaw, v_roll, v_pitch = _U_S_AnglesReply(data)
         except struct.error:
             raise DecodeError(f"get_angles: payload is {len(data)} bytes, expected 8") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
-        e_data_type = _M_AngleType.get(v_data_type)
+        e_data_type = _G_AngleType(v_data_type)
         if e_data_type is None:
             e_data_type = AngleType(v_data_type)
         o = _new(cls)
-        _set(
-            o,
-            "__dict__",
-            {
-                "return_code": e_return_code,
-                "data_type": e_data_type,
-                "yaw": v_yaw / 10,
-                "roll": v_roll / 10,
-                "pitch": v_pitch / 10,
-            },
-        )
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["data_type"] = e_data_type
+        d["yaw"] = v_yaw / 10
+        d["roll"] = v_roll / 10
+        d["pitch"] = v_pitch / 10
         return o
 
 
 _S_SetAngleLimits = struct.Struct("<BBBBBBB")
+_U_S_SetAngleLimits = _S_SetAngleLimits.unpack
 
 
 @codec(frozen=True)
@@ -678,19 +661,14 @@ class SetAngleLimits(Command):
         roll_max: int = 30,
         roll_min: int = 30,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "apply": apply,
-                "pitch_max": pitch_max,
-                "pitch_min": pitch_min,
-                "yaw_max": yaw_max,
-                "yaw_min": yaw_min,
-                "roll_max": roll_max,
-                "roll_min": roll_min,
-            },
-        )
+        d = self.__dict__
+        d["apply"] = apply
+        d["pitch_max"] = pitch_max
+        d["pitch_min"] = pitch_min
+        d["yaw_max"] = yaw_max
+        d["yaw_min"] = yaw_min
+        d["roll_max"] = roll_max
+        d["roll_min"] = roll_min
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -753,9 +731,7 @@ class SetAngleLimits(Command):
     @classmethod
     def decode(cls, data: bytes) -> SetAngleLimits:
         try:
-            v_ctrl, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = _S_SetAngleLimits.unpack(
-                data
-            )
+            v_ctrl, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = _U_S_SetAngleLimits(data)
         except struct.error:
             raise DecodeError(f"set_angle_limits: payload is {len(data)} bytes, expected 7") from None
         if v_ctrl & 0xFE:
@@ -769,19 +745,14 @@ class SetAngleLimits(Command):
             and v_roll_min <= 179
         ):
             o = _new(cls)
-            _set(
-                o,
-                "__dict__",
-                {
-                    "apply": v_ctrl & 0x01 != 0,
-                    "pitch_max": v_pitch_max,
-                    "pitch_min": v_pitch_min,
-                    "yaw_max": v_yaw_max,
-                    "yaw_min": v_yaw_min,
-                    "roll_max": v_roll_max,
-                    "roll_min": v_roll_min,
-                },
-            )
+            d = o.__dict__
+            d["apply"] = v_ctrl & 0x01 != 0
+            d["pitch_max"] = v_pitch_max
+            d["pitch_min"] = v_pitch_min
+            d["yaw_max"] = v_yaw_max
+            d["yaw_min"] = v_yaw_min
+            d["roll_max"] = v_roll_max
+            d["roll_min"] = v_roll_min
             return o
         return cls._build(
             apply=v_ctrl & 0x01 != 0,
@@ -795,6 +766,7 @@ class SetAngleLimits(Command):
 
 
 _S_GetAngleLimits = struct.Struct("<B")
+_U_S_GetAngleLimits = _S_GetAngleLimits.unpack
 
 
 @codec(frozen=True)
@@ -808,7 +780,8 @@ class GetAngleLimits(Command):
     query: bool = True
 
     def __init__(self, query: bool = True) -> None:
-        _set(self, "__dict__", {"query": query})
+        d = self.__dict__
+        d["query"] = query
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -837,17 +810,19 @@ class GetAngleLimits(Command):
     @classmethod
     def decode(cls, data: bytes) -> GetAngleLimits:
         try:
-            (v_ctrl,) = _S_GetAngleLimits.unpack(data)
+            (v_ctrl,) = _U_S_GetAngleLimits(data)
         except struct.error:
             raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 1") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"get_angle_limits: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         o = _new(cls)
-        _set(o, "__dict__", {"query": v_ctrl & 0x01 != 0})
+        d = o.__dict__
+        d["query"] = v_ctrl & 0x01 != 0
         return o
 
 
 _S_AngleLimitsReply = struct.Struct("<BBBBBBB")
+_U_S_AngleLimitsReply = _S_AngleLimitsReply.unpack
 
 
 @codec(frozen=True)
@@ -874,19 +849,14 @@ class AngleLimitsReply(Reply):
         roll_max: int = 0,
         roll_min: int = 0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "return_code": return_code,
-                "pitch_max": pitch_max,
-                "pitch_min": pitch_min,
-                "yaw_max": yaw_max,
-                "yaw_min": yaw_min,
-                "roll_max": roll_max,
-                "roll_min": roll_min,
-            },
-        )
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["pitch_max"] = pitch_max
+        d["pitch_min"] = pitch_min
+        d["yaw_max"] = yaw_max
+        d["yaw_min"] = yaw_min
+        d["roll_max"] = roll_max
+        d["roll_min"] = roll_min
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -950,31 +920,27 @@ class AngleLimitsReply(Reply):
     def decode(cls, data: bytes) -> AngleLimitsReply:
         try:
             v_return_code, v_pitch_max, v_pitch_min, v_yaw_max, v_yaw_min, v_roll_max, v_roll_min = (
-                _S_AngleLimitsReply.unpack(data)
+                _U_S_AngleLimitsReply(data)
             )
         except struct.error:
             raise DecodeError(f"get_angle_limits: payload is {len(data)} bytes, expected 7") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
         o = _new(cls)
-        _set(
-            o,
-            "__dict__",
-            {
-                "return_code": e_return_code,
-                "pitch_max": v_pitch_max,
-                "pitch_min": v_pitch_min,
-                "yaw_max": v_yaw_max,
-                "yaw_min": v_yaw_min,
-                "roll_max": v_roll_max,
-                "roll_min": v_roll_min,
-            },
-        )
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["pitch_max"] = v_pitch_max
+        d["pitch_min"] = v_pitch_min
+        d["yaw_max"] = v_yaw_max
+        d["yaw_min"] = v_yaw_min
+        d["roll_max"] = v_roll_max
+        d["roll_min"] = v_roll_min
         return o
 
 
 _S_SetMotorStiffness = struct.Struct("<BBBB")
+_U_S_SetMotorStiffness = _S_SetMotorStiffness.unpack
 
 
 @codec(frozen=True)
@@ -994,7 +960,11 @@ class SetMotorStiffness(Command):
     yaw: int = 0
 
     def __init__(self, apply: bool = True, pitch: int = 0, roll: int = 0, yaw: int = 0) -> None:
-        _set(self, "__dict__", {"apply": apply, "pitch": pitch, "roll": roll, "yaw": yaw})
+        d = self.__dict__
+        d["apply"] = apply
+        d["pitch"] = pitch
+        d["roll"] = roll
+        d["yaw"] = yaw
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1043,19 +1013,24 @@ class SetMotorStiffness(Command):
     @classmethod
     def decode(cls, data: bytes) -> SetMotorStiffness:
         try:
-            v_ctrl, v_pitch, v_roll, v_yaw = _S_SetMotorStiffness.unpack(data)
+            v_ctrl, v_pitch, v_roll, v_yaw = _U_S_SetMotorStiffness(data)
         except struct.error:
             raise DecodeError(f"set_motor_stiffness: payload is {len(data)} bytes, expected 4") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"set_motor_stiffness: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         if v_pitch <= 100 and v_roll <= 100 and v_yaw <= 100:
             o = _new(cls)
-            _set(o, "__dict__", {"apply": v_ctrl & 0x01 != 0, "pitch": v_pitch, "roll": v_roll, "yaw": v_yaw})
+            d = o.__dict__
+            d["apply"] = v_ctrl & 0x01 != 0
+            d["pitch"] = v_pitch
+            d["roll"] = v_roll
+            d["yaw"] = v_yaw
             return o
         return cls._build(apply=v_ctrl & 0x01 != 0, pitch=v_pitch, roll=v_roll, yaw=v_yaw)
 
 
 _S_GetMotorStiffness = struct.Struct("<B")
+_U_S_GetMotorStiffness = _S_GetMotorStiffness.unpack
 
 
 @codec(frozen=True)
@@ -1069,7 +1044,8 @@ class GetMotorStiffness(Command):
     query: bool = True
 
     def __init__(self, query: bool = True) -> None:
-        _set(self, "__dict__", {"query": query})
+        d = self.__dict__
+        d["query"] = query
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1098,17 +1074,19 @@ class GetMotorStiffness(Command):
     @classmethod
     def decode(cls, data: bytes) -> GetMotorStiffness:
         try:
-            (v_ctrl,) = _S_GetMotorStiffness.unpack(data)
+            (v_ctrl,) = _U_S_GetMotorStiffness(data)
         except struct.error:
             raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 1") from None
         if v_ctrl & 0xFE:
             raise DecodeError(f"get_motor_stiffness: ctrl byte 0x{v_ctrl:02x} is neither 0x00 nor 0x01")
         o = _new(cls)
-        _set(o, "__dict__", {"query": v_ctrl & 0x01 != 0})
+        d = o.__dict__
+        d["query"] = v_ctrl & 0x01 != 0
         return o
 
 
 _S_MotorStiffnessReply = struct.Struct("<BBBB")
+_U_S_MotorStiffnessReply = _S_MotorStiffnessReply.unpack
 
 
 @codec(frozen=True)
@@ -1125,7 +1103,11 @@ class MotorStiffnessReply(Reply):
     def __init__(
         self, return_code: ReturnCode = ReturnCode.SUCCESS, pitch: int = 0, yaw: int = 0, roll: int = 0
     ) -> None:
-        _set(self, "__dict__", {"return_code": return_code, "pitch": pitch, "yaw": yaw, "roll": roll})
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["pitch"] = pitch
+        d["yaw"] = yaw
+        d["roll"] = roll
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1174,18 +1156,23 @@ class MotorStiffnessReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> MotorStiffnessReply:
         try:
-            v_return_code, v_pitch, v_yaw, v_roll = _S_MotorStiffnessReply.unpack(data)
+            v_return_code, v_pitch, v_yaw, v_roll = _U_S_MotorStiffnessReply(data)
         except struct.error:
             raise DecodeError(f"get_motor_stiffness: payload is {len(data)} bytes, expected 4") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
         o = _new(cls)
-        _set(o, "__dict__", {"return_code": e_return_code, "pitch": v_pitch, "yaw": v_yaw, "roll": v_roll})
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["pitch"] = v_pitch
+        d["yaw"] = v_yaw
+        d["roll"] = v_roll
         return o
 
 
 _S_SetPush = struct.Struct("<B")
+_U_S_SetPush = _S_SetPush.unpack
 
 
 @codec(frozen=True)
@@ -1199,7 +1186,8 @@ class SetPush(Command):
     action: PushAction = PushAction.ENABLE
 
     def __init__(self, action: PushAction = PushAction.ENABLE) -> None:
-        _set(self, "__dict__", {"action": action})
+        d = self.__dict__
+        d["action"] = action
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1228,18 +1216,20 @@ class SetPush(Command):
     @classmethod
     def decode(cls, data: bytes) -> SetPush:
         try:
-            (v_action,) = _S_SetPush.unpack(data)
+            (v_action,) = _U_S_SetPush(data)
         except struct.error:
             raise DecodeError(f"set_push: payload is {len(data)} bytes, expected 1") from None
-        e_action = _M_PushAction.get(v_action)
+        e_action = _G_PushAction(v_action)
         if e_action is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"action": e_action})
+            d = o.__dict__
+            d["action"] = e_action
             return o
         return cls._build(action=v_action)
 
 
 _S_ParameterPush = struct.Struct("<BhhhhhhBBBBBBBBB")
+_U_S_ParameterPush = _S_ParameterPush.unpack
 
 
 @codec(frozen=True)
@@ -1295,30 +1285,25 @@ class ParameterPush(Push):
         yaw_stiffness: int = 0,
         roll_stiffness: int = 0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "angles_valid": angles_valid,
-                "limits_valid": limits_valid,
-                "stiffness_valid": stiffness_valid,
-                "yaw": yaw,
-                "roll": roll,
-                "pitch": pitch,
-                "joint_yaw": joint_yaw,
-                "joint_roll": joint_roll,
-                "joint_pitch": joint_pitch,
-                "pitch_max": pitch_max,
-                "pitch_min": pitch_min,
-                "yaw_max": yaw_max,
-                "yaw_min": yaw_min,
-                "roll_max": roll_max,
-                "roll_min": roll_min,
-                "pitch_stiffness": pitch_stiffness,
-                "yaw_stiffness": yaw_stiffness,
-                "roll_stiffness": roll_stiffness,
-            },
-        )
+        d = self.__dict__
+        d["angles_valid"] = angles_valid
+        d["limits_valid"] = limits_valid
+        d["stiffness_valid"] = stiffness_valid
+        d["yaw"] = yaw
+        d["roll"] = roll
+        d["pitch"] = pitch
+        d["joint_yaw"] = joint_yaw
+        d["joint_roll"] = joint_roll
+        d["joint_pitch"] = joint_pitch
+        d["pitch_max"] = pitch_max
+        d["pitch_min"] = pitch_min
+        d["yaw_max"] = yaw_max
+        d["yaw_min"] = yaw_min
+        d["roll_max"] = roll_max
+        d["roll_min"] = roll_min
+        d["pitch_stiffness"] = pitch_stiffness
+        d["yaw_stiffness"] = yaw_stiffness
+        d["roll_stiffness"] = roll_stiffness
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1461,38 +1446,34 @@ class ParameterPush(Push):
                 v_pitch_stiffness,
                 v_yaw_stiffness,
                 v_roll_stiffness,
-            ) = _S_ParameterPush.unpack(data)
+            ) = _U_S_ParameterPush(data)
         except struct.error:
             raise DecodeError(f"parameter_push: payload is {len(data)} bytes, expected 22") from None
         o = _new(cls)
-        _set(
-            o,
-            "__dict__",
-            {
-                "angles_valid": v_flags & 0x01 != 0,
-                "limits_valid": v_flags & 0x02 != 0,
-                "stiffness_valid": v_flags & 0x04 != 0,
-                "yaw": v_yaw / 10,
-                "roll": v_roll / 10,
-                "pitch": v_pitch / 10,
-                "joint_yaw": v_joint_yaw / 10,
-                "joint_roll": v_joint_roll / 10,
-                "joint_pitch": v_joint_pitch / 10,
-                "pitch_max": v_pitch_max,
-                "pitch_min": v_pitch_min,
-                "yaw_max": v_yaw_max,
-                "yaw_min": v_yaw_min,
-                "roll_max": v_roll_max,
-                "roll_min": v_roll_min,
-                "pitch_stiffness": v_pitch_stiffness,
-                "yaw_stiffness": v_yaw_stiffness,
-                "roll_stiffness": v_roll_stiffness,
-            },
-        )
+        d = o.__dict__
+        d["angles_valid"] = v_flags & 0x01 != 0
+        d["limits_valid"] = v_flags & 0x02 != 0
+        d["stiffness_valid"] = v_flags & 0x04 != 0
+        d["yaw"] = v_yaw / 10
+        d["roll"] = v_roll / 10
+        d["pitch"] = v_pitch / 10
+        d["joint_yaw"] = v_joint_yaw / 10
+        d["joint_roll"] = v_joint_roll / 10
+        d["joint_pitch"] = v_joint_pitch / 10
+        d["pitch_max"] = v_pitch_max
+        d["pitch_min"] = v_pitch_min
+        d["yaw_max"] = v_yaw_max
+        d["yaw_min"] = v_yaw_min
+        d["roll_max"] = v_roll_max
+        d["roll_min"] = v_roll_min
+        d["pitch_stiffness"] = v_pitch_stiffness
+        d["yaw_stiffness"] = v_yaw_stiffness
+        d["roll_stiffness"] = v_roll_stiffness
         return o
 
 
 _S_ModuleVersionReply = struct.Struct("<BII")
+_U_S_ModuleVersionReply = _S_ModuleVersionReply.unpack
 
 
 @codec(frozen=True)
@@ -1506,7 +1487,10 @@ class ModuleVersionReply(Reply):
     version: int = 0
 
     def __init__(self, return_code: ReturnCode = ReturnCode.SUCCESS, device_id: int = 1, version: int = 0) -> None:
-        _set(self, "__dict__", {"return_code": return_code, "device_id": device_id, "version": version})
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["device_id"] = device_id
+        d["version"] = version
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1555,14 +1539,17 @@ class ModuleVersionReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> ModuleVersionReply:
         try:
-            v_return_code, v_device_id, v_version = _S_ModuleVersionReply.unpack(data)
+            v_return_code, v_device_id, v_version = _U_S_ModuleVersionReply(data)
         except struct.error:
             raise DecodeError(f"module_version: payload is {len(data)} bytes, expected 9") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
         o = _new(cls)
-        _set(o, "__dict__", {"return_code": e_return_code, "device_id": v_device_id, "version": v_version})
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["device_id"] = v_device_id
+        d["version"] = v_version
         return o
 
     def to_fields(self) -> dict[str, Any]:
@@ -1574,6 +1561,7 @@ class ModuleVersionReply(Reply):
 
 
 _S_JoystickControl = struct.Struct("<Bhhh")
+_U_S_JoystickControl = _S_JoystickControl.unpack
 
 
 @codec(frozen=True)
@@ -1600,11 +1588,11 @@ class JoystickControl(Command):
         roll_speed: int = 0,
         yaw_speed: int = 0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {"device_type": device_type, "pitch_speed": pitch_speed, "roll_speed": roll_speed, "yaw_speed": yaw_speed},
-        )
+        d = self.__dict__
+        d["device_type"] = device_type
+        d["pitch_speed"] = pitch_speed
+        d["roll_speed"] = roll_speed
+        d["yaw_speed"] = yaw_speed
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1655,10 +1643,10 @@ class JoystickControl(Command):
     @classmethod
     def decode(cls, data: bytes) -> JoystickControl:
         try:
-            v_device_type, v_pitch_speed, v_roll_speed, v_yaw_speed = _S_JoystickControl.unpack(data)
+            v_device_type, v_pitch_speed, v_roll_speed, v_yaw_speed = _U_S_JoystickControl(data)
         except struct.error:
             raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 7") from None
-        e_device_type = _M_ControllerType.get(v_device_type)
+        e_device_type = _G_ControllerType(v_device_type)
         if (
             v_device_type == 1
             and e_device_type is not None
@@ -1667,16 +1655,11 @@ class JoystickControl(Command):
             and -15000 <= v_yaw_speed <= 15000
         ):
             o = _new(cls)
-            _set(
-                o,
-                "__dict__",
-                {
-                    "device_type": e_device_type,
-                    "pitch_speed": v_pitch_speed,
-                    "roll_speed": v_roll_speed,
-                    "yaw_speed": v_yaw_speed,
-                },
-            )
+            d = o.__dict__
+            d["device_type"] = e_device_type
+            d["pitch_speed"] = v_pitch_speed
+            d["roll_speed"] = v_roll_speed
+            d["yaw_speed"] = v_yaw_speed
             return o
         return cls._build(
             device_type=v_device_type, pitch_speed=v_pitch_speed, roll_speed=v_roll_speed, yaw_speed=v_yaw_speed
@@ -1684,6 +1667,7 @@ class JoystickControl(Command):
 
 
 _S_DialControl = struct.Struct("<Bh")
+_U_S_DialControl = _S_DialControl.unpack
 
 
 @codec(frozen=True)
@@ -1699,7 +1683,9 @@ class DialControl(Command):
     dial_speed: int = 0
 
     def __init__(self, device_type: ControllerType = ControllerType.DIAL, dial_speed: int = 0) -> None:
-        _set(self, "__dict__", {"device_type": device_type, "dial_speed": dial_speed})
+        d = self.__dict__
+        d["device_type"] = device_type
+        d["dial_speed"] = dial_speed
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1742,18 +1728,21 @@ class DialControl(Command):
     @classmethod
     def decode(cls, data: bytes) -> DialControl:
         try:
-            v_device_type, v_dial_speed = _S_DialControl.unpack(data)
+            v_device_type, v_dial_speed = _U_S_DialControl(data)
         except struct.error:
             raise DecodeError(f"external_control: payload is {len(data)} bytes, expected 3") from None
-        e_device_type = _M_ControllerType.get(v_device_type)
+        e_device_type = _G_ControllerType(v_device_type)
         if v_device_type == 2 and e_device_type is not None and -2048 <= v_dial_speed <= 2048:
             o = _new(cls)
-            _set(o, "__dict__", {"device_type": e_device_type, "dial_speed": v_dial_speed})
+            d = o.__dict__
+            d["device_type"] = e_device_type
+            d["dial_speed"] = v_dial_speed
             return o
         return cls._build(device_type=v_device_type, dial_speed=v_dial_speed)
 
 
 _S_SetOperatingMode = struct.Struct("<BB")
+_U_S_SetOperatingMode = _S_SetOperatingMode.unpack
 
 
 @codec(frozen=True)
@@ -1768,7 +1757,9 @@ class SetOperatingMode(Command):
     orientation: Orientation = Orientation.NONE
 
     def __init__(self, operating_mode: int = 254, orientation: Orientation = Orientation.NONE) -> None:
-        _set(self, "__dict__", {"operating_mode": operating_mode, "orientation": orientation})
+        d = self.__dict__
+        d["operating_mode"] = operating_mode
+        d["orientation"] = orientation
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1809,18 +1800,21 @@ class SetOperatingMode(Command):
     @classmethod
     def decode(cls, data: bytes) -> SetOperatingMode:
         try:
-            v_operating_mode, v_orientation = _S_SetOperatingMode.unpack(data)
+            v_operating_mode, v_orientation = _U_S_SetOperatingMode(data)
         except struct.error:
             raise DecodeError(f"set_operating_mode: payload is {len(data)} bytes, expected 2") from None
-        e_orientation = _M_Orientation.get(v_orientation)
+        e_orientation = _G_Orientation(v_orientation)
         if v_operating_mode == 0xFE and e_orientation is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"operating_mode": v_operating_mode, "orientation": e_orientation})
+            d = o.__dict__
+            d["operating_mode"] = v_operating_mode
+            d["orientation"] = e_orientation
             return o
         return cls._build(operating_mode=v_operating_mode, orientation=v_orientation)
 
 
 _S_AutoTune = struct.Struct("<2sB")
+_U_S_AutoTune = _S_AutoTune.unpack
 
 
 @codec(frozen=True)
@@ -1835,7 +1829,9 @@ class AutoTune(Command):
     tune_type: AutoTuneType = AutoTuneType.DEFAULT
 
     def __init__(self, start: bool = True, tune_type: AutoTuneType = AutoTuneType.DEFAULT) -> None:
-        _set(self, "__dict__", {"start": start, "tune_type": tune_type})
+        d = self.__dict__
+        d["start"] = start
+        d["tune_type"] = tune_type
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1876,21 +1872,24 @@ class AutoTune(Command):
     @classmethod
     def decode(cls, data: bytes) -> AutoTune:
         try:
-            _c0, v_value = _S_AutoTune.unpack(data)
+            _c0, v_value = _U_S_AutoTune(data)
         except struct.error:
             raise DecodeError(f"auto_tune: payload is {len(data)} bytes, expected 3") from None
         if data[:2] != b"\x00\x01":
             raise DecodeError(f"auto_tune: expected TLV id 0x00 length 1, got {data[:2].hex()}")
         r_tune_type = v_value >> 1
-        e_tune_type = _M_AutoTuneType.get(r_tune_type)
+        e_tune_type = _G_AutoTuneType(r_tune_type)
         if e_tune_type is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"start": v_value & 0x01 != 0, "tune_type": e_tune_type})
+            d = o.__dict__
+            d["start"] = v_value & 0x01 != 0
+            d["tune_type"] = e_tune_type
             return o
         return cls._build(start=v_value & 0x01 != 0, tune_type=r_tune_type)
 
 
 _S_AutoTuneStatus = struct.Struct("<2sBBI")
+_U_S_AutoTuneStatus = _S_AutoTuneStatus.unpack
 
 
 @codec(frozen=True)
@@ -1906,7 +1905,10 @@ class AutoTuneStatus(Push):
     error_code: int = 0
 
     def __init__(self, status: AutoTuneState = AutoTuneState.NONE, progress: int = 0, error_code: int = 0) -> None:
-        _set(self, "__dict__", {"status": status, "progress": progress, "error_code": error_code})
+        d = self.__dict__
+        d["status"] = status
+        d["progress"] = progress
+        d["error_code"] = error_code
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -1951,22 +1953,26 @@ class AutoTuneStatus(Push):
     @classmethod
     def decode(cls, data: bytes) -> AutoTuneStatus:
         try:
-            _c0, v_status, v_progress, v_error_code = _S_AutoTuneStatus.unpack(data)
+            _c0, v_status, v_progress, v_error_code = _U_S_AutoTuneStatus(data)
         except struct.error:
             raise DecodeError(f"auto_tune_status: payload is {len(data)} bytes, expected 8") from None
         if data[:2] != b"\x00\x06":
             raise DecodeError(f"auto_tune_status: expected TLV id 0x00 length 6, got {data[:2].hex()}")
-        e_status = _M_AutoTuneState.get(v_status)
+        e_status = _G_AutoTuneState(v_status)
         if e_status is None:
             e_status = AutoTuneState(v_status)
         if v_progress <= 100:
             o = _new(cls)
-            _set(o, "__dict__", {"status": e_status, "progress": v_progress, "error_code": v_error_code})
+            d = o.__dict__
+            d["status"] = e_status
+            d["progress"] = v_progress
+            d["error_code"] = v_error_code
             return o
         return cls._build(status=v_status, progress=v_progress, error_code=v_error_code)
 
 
 _S_ActiveTrack = struct.Struct("<B")
+_U_S_ActiveTrack = _S_ActiveTrack.unpack
 
 
 @codec(frozen=True)
@@ -1980,7 +1986,8 @@ class ActiveTrack(Command):
     action: TrackAction = TrackAction.TOGGLE
 
     def __init__(self, action: TrackAction = TrackAction.TOGGLE) -> None:
-        _set(self, "__dict__", {"action": action})
+        d = self.__dict__
+        d["action"] = action
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2009,18 +2016,20 @@ class ActiveTrack(Command):
     @classmethod
     def decode(cls, data: bytes) -> ActiveTrack:
         try:
-            (v_action,) = _S_ActiveTrack.unpack(data)
+            (v_action,) = _U_S_ActiveTrack(data)
         except struct.error:
             raise DecodeError(f"active_track: payload is {len(data)} bytes, expected 1") from None
-        e_action = _M_TrackAction.get(v_action)
+        e_action = _G_TrackAction(v_action)
         if e_action is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"action": e_action})
+            d = o.__dict__
+            d["action"] = e_action
             return o
         return cls._build(action=v_action)
 
 
 _S_FocusSetPosition = struct.Struct("<B2sH")
+_U_S_FocusSetPosition = _S_FocusSetPosition.unpack
 
 
 @codec(frozen=True)
@@ -2036,7 +2045,9 @@ class FocusSetPosition(Command):
     position: int = 0
 
     def __init__(self, sub_command: FocusSubCommand = FocusSubCommand.SET_POSITION, position: int = 0) -> None:
-        _set(self, "__dict__", {"sub_command": sub_command, "position": position})
+        d = self.__dict__
+        d["sub_command"] = sub_command
+        d["position"] = position
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2079,20 +2090,23 @@ class FocusSetPosition(Command):
     @classmethod
     def decode(cls, data: bytes) -> FocusSetPosition:
         try:
-            v_sub_command, _c1, v_position = _S_FocusSetPosition.unpack(data)
+            v_sub_command, _c1, v_position = _U_S_FocusSetPosition(data)
         except struct.error:
             raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 5") from None
         if data[:3] != b"\x01\x00\x02":
             raise DecodeError(f"focus_motor: set_position must start 010002, got {data[:3].hex()}")
-        e_sub_command = _M_FocusSubCommand.get(v_sub_command)
+        e_sub_command = _G_FocusSubCommand(v_sub_command)
         if v_sub_command == 1 and e_sub_command is not None and v_position <= 4095:
             o = _new(cls)
-            _set(o, "__dict__", {"sub_command": e_sub_command, "position": v_position})
+            d = o.__dict__
+            d["sub_command"] = e_sub_command
+            d["position"] = v_position
             return o
         return cls._build(sub_command=v_sub_command, position=v_position)
 
 
 _S_FocusCalibrate = struct.Struct("<B1sB")
+_U_S_FocusCalibrate = _S_FocusCalibrate.unpack
 
 
 @codec(frozen=True)
@@ -2111,7 +2125,9 @@ class FocusCalibrate(Command):
         sub_command: FocusSubCommand = FocusSubCommand.CALIBRATE,
         operation: FocusCalibration = FocusCalibration.AUTO,
     ) -> None:
-        _set(self, "__dict__", {"sub_command": sub_command, "operation": operation})
+        d = self.__dict__
+        d["sub_command"] = sub_command
+        d["operation"] = operation
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2154,21 +2170,24 @@ class FocusCalibrate(Command):
     @classmethod
     def decode(cls, data: bytes) -> FocusCalibrate:
         try:
-            v_sub_command, _c1, v_operation = _S_FocusCalibrate.unpack(data)
+            v_sub_command, _c1, v_operation = _U_S_FocusCalibrate(data)
         except struct.error:
             raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 3") from None
         if data[:2] != b"\x02\x00":
             raise DecodeError(f"focus_motor: calibrate must start 0200, got {data[:2].hex()}")
-        e_sub_command = _M_FocusSubCommand.get(v_sub_command)
-        e_operation = _M_FocusCalibration.get(v_operation)
+        e_sub_command = _G_FocusSubCommand(v_sub_command)
+        e_operation = _G_FocusCalibration(v_operation)
         if v_sub_command == 2 and e_sub_command is not None and e_operation is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"sub_command": e_sub_command, "operation": e_operation})
+            d = o.__dict__
+            d["sub_command"] = e_sub_command
+            d["operation"] = e_operation
             return o
         return cls._build(sub_command=v_sub_command, operation=v_operation)
 
 
 _S_FocusGetPosition = struct.Struct("<B1s")
+_U_S_FocusGetPosition = _S_FocusGetPosition.unpack
 
 
 @codec(frozen=True)
@@ -2182,7 +2201,8 @@ class FocusGetPosition(Command):
     sub_command: FocusSubCommand = FocusSubCommand.GET_POSITION
 
     def __init__(self, sub_command: FocusSubCommand = FocusSubCommand.GET_POSITION) -> None:
-        _set(self, "__dict__", {"sub_command": sub_command})
+        d = self.__dict__
+        d["sub_command"] = sub_command
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2213,20 +2233,22 @@ class FocusGetPosition(Command):
     @classmethod
     def decode(cls, data: bytes) -> FocusGetPosition:
         try:
-            v_sub_command, _c1 = _S_FocusGetPosition.unpack(data)
+            v_sub_command, _c1 = _U_S_FocusGetPosition(data)
         except struct.error:
             raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 2") from None
         if data[:2] != b"\x15\x00":
             raise DecodeError(f"focus_motor: get_position must be 1500, got {data[:2].hex()}")
-        e_sub_command = _M_FocusSubCommand.get(v_sub_command)
+        e_sub_command = _G_FocusSubCommand(v_sub_command)
         if v_sub_command == 21 and e_sub_command is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"sub_command": e_sub_command})
+            d = o.__dict__
+            d["sub_command"] = e_sub_command
             return o
         return cls._build(sub_command=v_sub_command)
 
 
 _S_FocusCalibrateReply = struct.Struct("<BBBB")
+_U_S_FocusCalibrateReply = _S_FocusCalibrateReply.unpack
 
 
 @codec(frozen=True)
@@ -2247,11 +2269,11 @@ class FocusCalibrateReply(Reply):
         motor_type: int = 0,
         result: FocusResult = FocusResult.OK,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {"return_code": return_code, "sub_command": sub_command, "motor_type": motor_type, "result": result},
-        )
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["sub_command"] = sub_command
+        d["motor_type"] = motor_type
+        d["result"] = result
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2300,33 +2322,29 @@ class FocusCalibrateReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> FocusCalibrateReply:
         try:
-            v_return_code, v_sub_command, v_motor_type, v_result = _S_FocusCalibrateReply.unpack(data)
+            v_return_code, v_sub_command, v_motor_type, v_result = _U_S_FocusCalibrateReply(data)
         except struct.error:
             raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 4") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
-        e_sub_command = _M_FocusSubCommand.get(v_sub_command)
+        e_sub_command = _G_FocusSubCommand(v_sub_command)
         if e_sub_command is None:
             e_sub_command = FocusSubCommand(v_sub_command)
-        e_result = _M_FocusResult.get(v_result)
+        e_result = _G_FocusResult(v_result)
         if e_result is None:
             e_result = FocusResult(v_result)
         o = _new(cls)
-        _set(
-            o,
-            "__dict__",
-            {
-                "return_code": e_return_code,
-                "sub_command": e_sub_command,
-                "motor_type": v_motor_type,
-                "result": e_result,
-            },
-        )
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["sub_command"] = e_sub_command
+        d["motor_type"] = v_motor_type
+        d["result"] = e_result
         return o
 
 
 _S_FocusPositionReply = struct.Struct("<BBBBI")
+_U_S_FocusPositionReply = _S_FocusPositionReply.unpack
 
 
 @codec(frozen=True)
@@ -2351,17 +2369,12 @@ class FocusPositionReply(Reply):
         calibration: FocusCalibrationState = FocusCalibrationState.DONE,
         position: int = 0,
     ) -> None:
-        _set(
-            self,
-            "__dict__",
-            {
-                "return_code": return_code,
-                "sub_command": sub_command,
-                "motor_type": motor_type,
-                "calibration": calibration,
-                "position": position,
-            },
-        )
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["sub_command"] = sub_command
+        d["motor_type"] = motor_type
+        d["calibration"] = calibration
+        d["position"] = position
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2416,34 +2429,30 @@ class FocusPositionReply(Reply):
     @classmethod
     def decode(cls, data: bytes) -> FocusPositionReply:
         try:
-            v_return_code, v_sub_command, v_motor_type, v_calibration, v_position = _S_FocusPositionReply.unpack(data)
+            v_return_code, v_sub_command, v_motor_type, v_calibration, v_position = _U_S_FocusPositionReply(data)
         except struct.error:
             raise DecodeError(f"focus_motor: payload is {len(data)} bytes, expected 8") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
-        e_sub_command = _M_FocusSubCommand.get(v_sub_command)
+        e_sub_command = _G_FocusSubCommand(v_sub_command)
         if e_sub_command is None:
             e_sub_command = FocusSubCommand(v_sub_command)
-        e_calibration = _M_FocusCalibrationState.get(v_calibration)
+        e_calibration = _G_FocusCalibrationState(v_calibration)
         if e_calibration is None:
             e_calibration = FocusCalibrationState(v_calibration)
         o = _new(cls)
-        _set(
-            o,
-            "__dict__",
-            {
-                "return_code": e_return_code,
-                "sub_command": e_sub_command,
-                "motor_type": v_motor_type,
-                "calibration": e_calibration,
-                "position": v_position,
-            },
-        )
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["sub_command"] = e_sub_command
+        d["motor_type"] = v_motor_type
+        d["calibration"] = e_calibration
+        d["position"] = v_position
         return o
 
 
 _S_GetCameraStatus = struct.Struct("<B")
+_U_S_GetCameraStatus = _S_GetCameraStatus.unpack
 
 
 @codec(frozen=True)
@@ -2457,7 +2466,8 @@ class GetCameraStatus(Command):
     query: CameraStatusQuery = CameraStatusQuery.RECORDING_STATE
 
     def __init__(self, query: CameraStatusQuery = CameraStatusQuery.RECORDING_STATE) -> None:
-        _set(self, "__dict__", {"query": query})
+        d = self.__dict__
+        d["query"] = query
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2486,18 +2496,20 @@ class GetCameraStatus(Command):
     @classmethod
     def decode(cls, data: bytes) -> GetCameraStatus:
         try:
-            (v_query,) = _S_GetCameraStatus.unpack(data)
+            (v_query,) = _U_S_GetCameraStatus(data)
         except struct.error:
             raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 1") from None
-        e_query = _M_CameraStatusQuery.get(v_query)
+        e_query = _G_CameraStatusQuery(v_query)
         if e_query is not None:
             o = _new(cls)
-            _set(o, "__dict__", {"query": e_query})
+            d = o.__dict__
+            d["query"] = e_query
             return o
         return cls._build(query=v_query)
 
 
 _S_CameraStatusReply = struct.Struct("<BB")
+_U_S_CameraStatusReply = _S_CameraStatusReply.unpack
 
 
 @codec(frozen=True)
@@ -2512,7 +2524,9 @@ class CameraStatusReply(Reply, CameraStatusReplyMixin):
     def __init__(
         self, return_code: ReturnCode = ReturnCode.SUCCESS, status: RecordingState = RecordingState.NOT_RECORDING
     ) -> None:
-        _set(self, "__dict__", {"return_code": return_code, "status": status})
+        d = self.__dict__
+        d["return_code"] = return_code
+        d["status"] = status
         self.__post_init__()
 
     def __repr__(self) -> str:
@@ -2553,17 +2567,19 @@ class CameraStatusReply(Reply, CameraStatusReplyMixin):
     @classmethod
     def decode(cls, data: bytes) -> CameraStatusReply:
         try:
-            v_return_code, v_status = _S_CameraStatusReply.unpack(data)
+            v_return_code, v_status = _U_S_CameraStatusReply(data)
         except struct.error:
             raise DecodeError(f"camera_status: payload is {len(data)} bytes, expected 2") from None
-        e_return_code = _M_ReturnCode.get(v_return_code)
+        e_return_code = _G_ReturnCode(v_return_code)
         if e_return_code is None:
             e_return_code = ReturnCode(v_return_code)
-        e_status = _M_RecordingState.get(v_status)
+        e_status = _G_RecordingState(v_status)
         if e_status is None:
             e_status = RecordingState(v_status)
         o = _new(cls)
-        _set(o, "__dict__", {"return_code": e_return_code, "status": e_status})
+        d = o.__dict__
+        d["return_code"] = e_return_code
+        d["status"] = e_status
         return o
 
 
