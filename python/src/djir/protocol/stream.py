@@ -40,7 +40,6 @@ _RES0 = b"\x00\x00\x00"
 #: and zlib's final inversion turns that 0 into 0xFFFFFFFF. One pass, no unpack.
 _CRC32_RESIDUE = 0xFFFFFFFF
 _new = object.__new__
-_U32 = struct.Struct("<I")
 #: Largest piece of input appended to the buffer at once (see Reassembler.feed).
 _SLICE = 4096
 
@@ -117,7 +116,7 @@ class Reassembler:
             held += data
             return []
         # Work on one immutable bytes object: each packet's data is then a plain slice (one
-        # copy), the CRC32 runs over a view of it, and nothing is moved in a buffer. What is
+        # copy), so is what the CRC32 runs over, and nothing is moved in a buffer. What is
         # left over at the end goes back into ``held`` (at most one candidate packet).
         if held:
             buf = bytes(held) + data
@@ -133,101 +132,96 @@ class Reassembler:
         packets = 0
         # The hot path (a whole, valid packet at i: almost every packet of a healthy bus)
         # is inlined: one unpack gives the five header words for the CRC16, the CRC16
-        # itself and, by shifts, every header field; the CRC32 runs over a view (no copy);
+        # itself and, by shifts, every header field; the CRC32 covers the stored CRC too;
         # each Packet is built with one dict. Anything else takes the general path below,
         # which decides only once enough bytes are present.
         t2 = _CRC16_TABLE2
         words = _HEADER_WORDS.unpack_from
-        u32 = _U32.unpack_from
         header_ok = self._header_ok
         skip_run = self._skip_run
         add = out.append
-        view = memoryview(buf)
-        try:
-            while i < n:
-                if n - i >= HEADER_LEN and not header_ok:
-                    w0, w1, w2, w3, seq, crc16 = words(buf, i)
-                    length = ((w0 >> 8) | (w1 << 8)) & 0x3FF
-                    end = i + length
-                    if (
-                        w0 & 0xFF == SOF
-                        and MIN_PACKET_LEN <= length <= max_len
-                        and end <= n
-                        and t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] == crc16
-                        and _zcrc32(view[i:end], _CRC32_PRE) == _CRC32_RESIDUE
-                    ):
-                        if skip_run:
-                            add(StreamError("skipped", skip_run))
-                            stats.skipped_bytes += skip_run
-                            skip_run = 0
-                        p = _new(Packet)
-                        d = p.__dict__  # item stores: the cheapest way to fill a new object
-                        d["data"] = buf[i + HEADER_LEN : end - 4]
-                        d["seq"] = seq
-                        d["cmd_type"] = w1 >> 8
-                        d["enc"] = w2 & 0xFF
-                        d["version"] = w1 >> 2 & 0x3F
-                        d["reserved"] = _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8]
-                        add(p)
-                        packets += 1
-                        i = end
-                        continue
-                if buf[i] != SOF:
-                    j = buf.find(_SOF_BYTES, i)
-                    if j < 0:
-                        skip_run += n - i
-                        i = n
-                        break
-                    skip_run += j - i
-                    i = j
-                if skip_run:
-                    out.append(StreamError("skipped", skip_run))
-                    stats.skipped_bytes += skip_run
-                    skip_run = 0
-                if n - i < 3:
-                    need = 3
-                    break
-                length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
-                if length < MIN_PACKET_LEN or length > max_len:
-                    stats.bad_length += 1
-                    out.append(StreamError("bad_length"))
-                    i += 1
-                    continue
-                if not header_ok:
-                    if n - i < HEADER_LEN:
-                        need = HEADER_LEN
-                        break
-                    w0, w1, w2, w3, seq, crc16 = words(buf, i)
-                    if t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] != crc16:
-                        stats.bad_crc16 += 1
-                        out.append(StreamError("bad_crc16"))
-                        i += 1
-                        continue
-                if n - i < length:
-                    header_ok = True
-                    need = length
-                    break
-                header_ok = False
+        while i < n:
+            if n - i >= HEADER_LEN and not header_ok:
+                w0, w1, w2, w3, seq, crc16 = words(buf, i)
+                length = ((w0 >> 8) | (w1 << 8)) & 0x3FF
                 end = i + length
-                if _zcrc32(view[i : end - 4], _CRC32_PRE) ^ 0xFFFFFFFF != u32(buf, end - 4)[0]:
-                    stats.bad_crc32 += 1
-                    out.append(StreamError("bad_crc32"))
+                if (
+                    w0 & 0xFF == SOF
+                    and MIN_PACKET_LEN <= length <= max_len
+                    and end <= n
+                    and t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] == crc16
+                    and _zcrc32(buf[i:end], _CRC32_PRE) == _CRC32_RESIDUE
+                ):
+                    if skip_run:
+                        add(StreamError("skipped", skip_run))
+                        stats.skipped_bytes += skip_run
+                        skip_run = 0
+                    p = _new(Packet)
+                    d = p.__dict__  # item stores: the cheapest way to fill a new object
+                    d["data"] = buf[i + HEADER_LEN : end - 4]
+                    d["seq"] = seq
+                    d["cmd_type"] = w1 >> 8
+                    d["enc"] = w2 & 0xFF
+                    d["version"] = w1 >> 2 & 0x3F
+                    d["reserved"] = _RES0 if not (w2 >> 8 | w3) else buf[i + 5 : i + 8]
+                    add(p)
+                    packets += 1
+                    i = end
+                    continue
+            if buf[i] != SOF:
+                j = buf.find(_SOF_BYTES, i)
+                if j < 0:
+                    skip_run += n - i
+                    i = n
+                    break
+                skip_run += j - i
+                i = j
+            if skip_run:
+                out.append(StreamError("skipped", skip_run))
+                stats.skipped_bytes += skip_run
+                skip_run = 0
+            if n - i < 3:
+                need = 3
+                break
+            length = (buf[i + 1] | (buf[i + 2] << 8)) & 0x3FF
+            if length < MIN_PACKET_LEN or length > max_len:
+                stats.bad_length += 1
+                out.append(StreamError("bad_length"))
+                i += 1
+                continue
+            if not header_ok:
+                if n - i < HEADER_LEN:
+                    need = HEADER_LEN
+                    break
+                w0, w1, w2, w3, seq, crc16 = words(buf, i)
+                if t2[t2[t2[t2[t2[CRC16_INIT ^ w0] ^ w1] ^ w2] ^ w3] ^ seq] != crc16:
+                    stats.bad_crc16 += 1
+                    out.append(StreamError("bad_crc16"))
                     i += 1
                     continue
-                verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
-                p = _new(Packet)
-                d = p.__dict__
-                d["data"] = buf[i + HEADER_LEN : end - 4]
-                d["seq"] = seq
-                d["cmd_type"] = cmd_type
-                d["enc"] = enc
-                d["version"] = verlen >> 10
-                d["reserved"] = reserved
-                out.append(p)
-                packets += 1
-                i = end
-        finally:
-            view.release()
+            if n - i < length:
+                header_ok = True
+                need = length
+                break
+            header_ok = False
+            end = i + length
+            if _zcrc32(buf[i:end], _CRC32_PRE) != _CRC32_RESIDUE:
+                stats.bad_crc32 += 1
+                out.append(StreamError("bad_crc32"))
+                i += 1
+                continue
+            verlen, cmd_type, enc, reserved, seq = _HEADER.unpack_from(buf, i)
+            p = _new(Packet)
+            d = p.__dict__
+            d["data"] = buf[i + HEADER_LEN : end - 4]
+            d["seq"] = seq
+            d["cmd_type"] = cmd_type
+            d["enc"] = enc
+            d["version"] = verlen >> 10
+            d["reserved"] = reserved
+            out.append(p)
+            packets += 1
+            i = end
         self._header_ok = header_ok
         self._skip_run = skip_run
         if packets:
