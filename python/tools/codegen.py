@@ -367,7 +367,7 @@ def gen_python() -> str:
         "_set = object.__setattr__",
         "",
         "if TYPE_CHECKING:",
-        "    codec = dataclass",
+        "    from dataclasses import dataclass as codec",
         "else:",
         "",
         "    def codec(**_: object) -> Any:",

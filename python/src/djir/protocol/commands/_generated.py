@@ -39,7 +39,7 @@ _new = object.__new__
 _set = object.__setattr__
 
 if TYPE_CHECKING:
-    codec = dataclass
+    from dataclasses import dataclass as codec
 else:
 
     def codec(**_: object) -> Any:
