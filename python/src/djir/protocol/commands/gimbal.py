@@ -1,4 +1,4 @@
-"""CmdSet 0x0E: the gimbal command set (document section 2.3.4, PROTOCOL-NOTES).
+"""CmdSet 0x0E: the gimbal command set (document section 2.3.4, docs/protocol.md).
 
 Every message is declared once in :mod:`djir.protocol.spec`; the codecs of the plain ones
 are generated into :mod:`._generated` (``python/tools/codegen.py``) and re-exported here.
