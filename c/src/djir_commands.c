@@ -13,11 +13,11 @@ static int range_error(const char **bad_field, const char *name)
     return DJIR_E_RANGE;
 }
 
-#define CHECK(cond, name)                                                                                      \
-    do {                                                                                                       \
-        if (!(cond)) {                                                                                         \
-            return range_error(bad_field, (name));                                                             \
-        }                                                                                                      \
+#define CHECK(cond, name)                                                                                              \
+    do {                                                                                                               \
+        if (!(cond)) {                                                                                                 \
+            return range_error(bad_field, (name));                                                                     \
+        }                                                                                                              \
     } while (0)
 
 /* Arguments and room; the caller's fields are validated before this is evaluated. */
@@ -29,26 +29,26 @@ static int room(const void *m, const uint8_t *out, size_t cap, size_t need)
     return cap < need ? DJIR_E_NOSPACE : DJIR_OK;
 }
 
-#define ROOM(need)                                                                                             \
-    do {                                                                                                       \
-        int room_rc_ = room(m, out, cap, (need));                                                              \
-        if (room_rc_ != DJIR_OK) {                                                                             \
-            return room_rc_;                                                                                   \
-        }                                                                                                      \
+#define ROOM(need)                                                                                                     \
+    do {                                                                                                               \
+        int room_rc_ = room(m, out, cap, (need));                                                                      \
+        if (room_rc_ != DJIR_OK) {                                                                                     \
+            return room_rc_;                                                                                           \
+        }                                                                                                              \
     } while (0)
 
-#define ARGS()                                                                                                 \
-    do {                                                                                                       \
-        if (m == NULL || out == NULL) {                                                                        \
-            return DJIR_E_ARG;                                                                                 \
-        }                                                                                                      \
+#define ARGS()                                                                                                         \
+    do {                                                                                                               \
+        if (m == NULL || out == NULL) {                                                                                \
+            return DJIR_E_ARG;                                                                                         \
+        }                                                                                                              \
     } while (0)
 
-#define UNPACK_ARGS()                                                                                          \
-    do {                                                                                                       \
-        if ((p == NULL && len > 0u) || out == NULL) {                                                          \
-            return DJIR_E_ARG;                                                                                 \
-        }                                                                                                      \
+#define UNPACK_ARGS()                                                                                                  \
+    do {                                                                                                               \
+        if ((p == NULL && len > 0u) || out == NULL) {                                                                  \
+            return DJIR_E_ARG;                                                                                         \
+        }                                                                                                              \
     } while (0)
 
 static void put16(uint8_t *p, int32_t v)
@@ -164,7 +164,7 @@ double djir_tenths_to_deg(int32_t tenths)
 }
 
 /* --- plain messages (pack/unpack generated from the declaration) ------------------- */
-/* <codegen:codecs> generated by python/tools/codegen.py from python/src/djir/protocol/spec.py; do not edit (make gen) */
+/* <codegen:codecs> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
 /* clang-format off */
 static int angle_query_ok(unsigned v)
 {
@@ -1251,4 +1251,3 @@ int djir_camera_control_unpack(const uint8_t *p, size_t len, djir_camera_control
     out->command = v;
     return DJIR_OK;
 }
-

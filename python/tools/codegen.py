@@ -536,10 +536,11 @@ for _mod, _path in _HOMES:
 _C_FILES = (".c", ".h")
 
 
-def _region_body(path: str, text: str) -> str:
-    """C regions are fenced from clang-format, so formatting the file keeps them as generated."""
+def _region_body(path: str, text: str, indent: str) -> str:
+    """C regions are fenced from clang-format (the fences indented as the marker, as
+    clang-format indents them), so formatting the file keeps them as generated."""
     if path.endswith(_C_FILES):
-        return f"/* clang-format off */\n{text}\n/* clang-format on */\n"
+        return f"{indent}/* clang-format off */\n{text}\n{indent}/* clang-format on */\n"
     return text + "\n"
 
 
@@ -553,7 +554,8 @@ def apply_regions(path: str, current: str) -> str:
         b, e = begin.search(out), end.search(out)
         if b is None or e is None or e.start() < b.end():
             raise SystemExit(f"{path}: no <codegen:{name}> ... </codegen:{name}> markers")
-        out = out[: b.end()] + _region_body(path, fn()) + out[e.start() :]
+        indent = b.group(0)[: len(b.group(0)) - len(b.group(0).lstrip())]
+        out = out[: b.end()] + _region_body(path, fn(), indent) + out[e.start() :]
     return out
 
 
