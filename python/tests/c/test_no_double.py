@@ -1,6 +1,7 @@
-"""The double unit-conversion helpers are the only floating point in libdjir: a Cortex-M0+
-build pulls the soft-float routines (__aeabi_d*) through them, and DJIR_NO_DOUBLE leaves
-them out so the whole library links without any."""
+"""Outside the keyframe sampler (djir_motion.c, floating point by nature, and a separate
+object the linker only pulls when it is called), the double unit-conversion helpers are the
+only floating point in libdjir: a Cortex-M0+ build pulls the soft-float routines
+(__aeabi_d*) through them, and DJIR_NO_DOUBLE leaves them out so the rest links without any."""
 
 from __future__ import annotations
 
@@ -13,11 +14,17 @@ import pytest
 from .conftest import C_DIR
 
 
+#: Floating point by design (spline sampling of keyframes); not part of the protocol core.
+FLOAT_MODULES = {"djir_motion"}
+
+
 def _undefined(tmp_path: Path, *defines: str) -> set[str]:
     if shutil.which("arm-none-eabi-gcc") is None:
         pytest.fail("arm-none-eabi-gcc is missing (tools/install-system-deps.sh installs it)")
     syms: set[str] = set()
     for src in sorted((C_DIR / "src").glob("*.c")):
+        if src.stem in FLOAT_MODULES:
+            continue
         obj = tmp_path / (src.stem + ".o")
         subprocess.run(
             ["arm-none-eabi-gcc", "-std=c99", "-Os", "-mthumb", "-mcpu=cortex-m0plus", "-Wall", "-Werror",
