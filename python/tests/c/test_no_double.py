@@ -13,7 +13,6 @@ import pytest
 
 from .conftest import C_DIR
 
-
 #: Floating point by design (spline sampling of keyframes); not part of the protocol core.
 FLOAT_MODULES = {"djir_motion"}
 
