@@ -19,6 +19,7 @@ from .decode_cmd import decode_cmd
 from .demo_cmd import demo_cmd
 from .frame_cmd import frame_group
 from .gimbal_cmds import COMMANDS
+from .serve_cmd import serve_cmd
 from .sim_cmd import sim_cmd
 from .sniff_cmd import sniff_cmd
 from .watch_cmd import watch_cmd
@@ -55,6 +56,7 @@ for _cmd in COMMANDS:
 cli.add_command(watch_cmd)
 cli.add_command(sim_cmd)
 cli.add_command(demo_cmd)
+cli.add_command(serve_cmd)
 
 
 def main() -> None:
