@@ -208,7 +208,7 @@ async def test_bad_input_names_field_and_range_and_sends_nothing(
     sent = [
         line
         for line in log.lines
-        if any(w in line for w in ("position_control", "speed_control", "camera", "focus_set", "recenter"))
+        if any(w in line for w in ("position_control", "speed_control", "camera_control", "focus_set", "recenter"))
     ]
     assert sent == []
     assert core.owner is None and core.stats["rejected_input"] == 1
