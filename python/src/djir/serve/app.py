@@ -341,7 +341,8 @@ async def _serve_ws(ws: WebSocket, core: GimbalCore, stats: ServerStats) -> None
         if not 0 <= rate <= MAX_RATE_HZ:
             raise ValueError
     except ValueError:
-        await ws.close(code=1008, reason=f"rate={rate_raw!r} out of range (allowed: 0..{MAX_RATE_HZ:g} Hz)")
+        await ws.accept()
+        await ws.close(code=1008, reason=f"rate={rate_raw[:20]!r} out of range (allowed: 0..{MAX_RATE_HZ:g} Hz)")
         return
     await ws.accept()
     peer = f"{ws.client.host}:{ws.client.port}" if ws.client else "?"
