@@ -64,7 +64,7 @@ def main() -> int:
         time.sleep(0.5)
         with tempfile.TemporaryDirectory(prefix="djir-shot-") as profile, sync_playwright() as pw:
             ctx = pw.chromium.launch_persistent_context(
-                profile, executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True
+                profile, executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True, bypass_csp=True
             )
             try:
                 for name, size, scale in (
