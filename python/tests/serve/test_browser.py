@@ -155,9 +155,11 @@ def test_keyboard_drives_and_buttons_act(server: Server, emu: Emulator, browser:
 def test_banner_when_the_gimbal_and_when_the_server_go_away(
     serve_factory: Callable[..., Server], emu: Emulator, browser: Any
 ) -> None:
+    from djir.emulator import Faults
+
     srv = serve_factory("--timeout", "0.1")
     page = open_dashboard(browser, srv.url)
-    emu.stop()
+    emu.configure(faults=Faults(drop=1.0))  # powered off: the adapter is fine, nothing answers
     page.wait_for_selector("#banner:not([hidden])", timeout=8000)
     assert "Gimbal not answering" in page.text_content("#banner")
     assert page.text_content("#conn") == "gimbal not answering"
