@@ -59,7 +59,7 @@ def main() -> int:
         post(url, "presets", {"name": "wide"})
         post(url, "move", {"yaw": 20.0, "pitch": -8.0, "roll": 0.0, "time": 0.1})
         time.sleep(0.4)
-        post(url, "presets", {"name": "stage left"})
+        post(url, "presets", {"name": "stage-left"})
         post(url, "move", {"yaw": 28.4, "pitch": -14.6, "roll": 6.5, "time": 0.1})
         time.sleep(0.5)
         with tempfile.TemporaryDirectory(prefix="djir-shot-") as profile, sync_playwright() as pw:

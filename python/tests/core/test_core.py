@@ -255,7 +255,7 @@ async def test_presets_save_and_goto(core: GimbalCore, realtime_emulator: Emulat
     await wait_for(lambda: abs(realtime_emulator.state.attitude.yaw + 45) < 0.1)
     await wait_for(lambda: core.snapshot().attitude is not None and abs(core.snapshot().attitude.yaw + 45) < 0.1)  # type: ignore[union-attr]
     pose = await s.preset_save("wide")
-    assert pose == Pose(-45.0, 0.0, 15.0)
+    assert pose == Pose(yaw=-45.0, pitch=15.0, roll=0.0)
     assert s.presets() == {"wide": pose}
     await s.recenter()
     await wait_for(lambda: abs(realtime_emulator.state.attitude.yaw) < 0.1, 3.0)
@@ -314,3 +314,34 @@ async def test_open_sim_owns_and_closes_everything() -> None:
         await wait_for(lambda: emu.state.speed_control)
     assert not emu.state.speed_control and not emu.running
     assert core.gimbal.closed
+
+
+async def test_sequence_runs_reports_and_is_stopped_by_another_surfaces_move(
+    core: GimbalCore, realtime_emulator: Emulator
+) -> None:
+    from djir.motion import MotionFileError
+
+    emu = realtime_emulator
+    a = core.attach("show", "osc")
+    b = core.attach("operator", "http")
+    with pytest.raises(MotionFileError):
+        await a.run_sequence({"keyframes": "no"})
+    assert core.owner is None
+    seq = {"keyframes": [{"t": 0, "yaw": 0}, {"t": 3, "yaw": 60}]}
+    started = await a.run_sequence(seq)
+    assert started["duration"] >= 3.0 and core.owner is a
+    await wait_for(lambda: emu.state.attitude.yaw > 5, 3.0)
+    status = core.sequence_status()
+    assert status is not None and status["state"] == "running" and status["by"] == "show"
+    assert core.snapshot().control == "sequence"
+    await b.move(yaw=-20.0, time=0.2)  # another surface's motion stops the sequence first
+    status = core.sequence_status()
+    assert status is not None and status["state"] == "stopped"
+    await wait_for(lambda: abs(emu.state.attitude.yaw + 20.0) < 0.2)
+    assert not emu.state.speed_control and core.owner is b
+    # a sequence from a surface that goes away (not HTTP) stops with it
+    await a.run_sequence(seq)
+    await wait_for(lambda: emu.state.speed_control, 3.0)
+    await a.close()
+    await wait_for(lambda: not emu.state.speed_control, 0.5)
+    assert core.sequence_status()["state"] == "stopped"  # type: ignore[index]

@@ -35,11 +35,14 @@ def emu(pty_emulator: Emulator) -> Emulator:
 
 
 @pytest.fixture
-def serve_factory(emu: Emulator) -> Iterator[Callable[..., Server]]:
+def serve_factory(emu: Emulator, tmp_path: Path) -> Iterator[Callable[..., Server]]:
     started: list[Server] = []
+    presets = str(tmp_path / "presets.json")  # never the user's own preset file
 
     def make(*args: str, token: str | None = None, env_token: str | None = None) -> Server:
-        srv = start_server(["-i", "slcan", "-c", str(emu.pty_path), *args], token=token, env_token=env_token)
+        srv = start_server(
+            ["-i", "slcan", "-c", str(emu.pty_path), *args], token=token, env_token=env_token, presets=presets
+        )
         started.append(srv)
         return srv
 

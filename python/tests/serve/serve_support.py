@@ -56,8 +56,12 @@ class Server:
         return rc
 
 
-def start_server(args: list[str], token: str | None = None, env_token: str | None = None) -> Server:
-    env = {k: v for k, v in os.environ.items() if k != "DJIR_SERVE_TOKEN"}
+def start_server(
+    args: list[str], token: str | None = None, env_token: str | None = None, presets: str | None = None
+) -> Server:
+    env = {k: v for k, v in os.environ.items() if k not in ("DJIR_SERVE_TOKEN", "DJIR_PRESETS")}
+    if presets is not None:
+        env["DJIR_PRESETS"] = presets
     if env_token is not None:
         env["DJIR_SERVE_TOKEN"] = env_token
     cmd = [sys.executable, "-m", "djir.cli.main", "serve", "--http", "127.0.0.1:0", *args]

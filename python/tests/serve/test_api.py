@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import httpx
 import pytest
@@ -70,17 +71,17 @@ def test_presets_save_list_goto_delete(server: Server, emu: Emulator) -> None:
     with server.client() as c:
         c.post("/api/move", json={"yaw": -60, "pitch": 10, "time": 0.1})
         wait_until(lambda: c.get("/api/state").json()["attitude"]["yaw"] == -60.0)
-        r = c.post("/api/presets", json={"name": "stage left"})
+        r = c.post("/api/presets", json={"name": "stage-left"})
         assert r.status_code == 200 and r.json()["pose"] == {"yaw": -60.0, "roll": 0.0, "pitch": 10.0}
-        assert c.get("/api/presets").json() == {"stage left": {"yaw": -60.0, "roll": 0.0, "pitch": 10.0}}
+        assert c.get("/api/presets").json() == {"stage-left": {"yaw": -60.0, "roll": 0.0, "pitch": 10.0}}
         c.post("/api/recenter", json={})
         wait_until(lambda: abs(emu.state.attitude.yaw) < 0.1)
-        assert c.post("/api/presets/stage left/goto", json={"time": 0.2}).status_code == 200
+        assert c.post("/api/presets/stage-left/goto", json={"time": 0.2}).status_code == 200
         wait_until(lambda: abs(emu.state.attitude.yaw + 60) < 0.1 and abs(emu.state.attitude.pitch - 10) < 0.1)
         r = c.post("/api/presets/nope/goto", json={})
-        assert r.status_code == 422 and r.json()["field"] == "name" and "stage left" in r.json()["allowed"]
-        assert c.delete("/api/presets/stage left").status_code == 200
-        assert c.delete("/api/presets/stage left").status_code == 404
+        assert r.status_code == 422 and r.json()["field"] == "name" and "stage-left" in r.json()["allowed"]
+        assert c.delete("/api/presets/stage-left").status_code == 200
+        assert c.delete("/api/presets/stage-left").status_code == 404
         assert c.get("/api/presets").json() == {}
 
 
@@ -249,3 +250,31 @@ def test_signal_releases_speed_control_and_exits_0(
     assert not emu.state.speed_control
     assert not any("fail-safe" in line for line in emu_log.lines), "released by the gimbal's fail-safe, not the server"
     assert any("released" in line for line in srv.stderr) or "stopped; control released" in "\n".join(srv.stderr)
+
+
+def test_sequences_run_status_stop_and_bad_sequences(server: Server, emu: Emulator, emu_log: EmuLog) -> None:
+    with server.client() as c:
+        r = c.post("/api/sequences/run", json={"keyframes": [{"t": 0, "yaw": 0}, {"t": "soon", "yaw": 10}]})
+        assert r.status_code == 422 and r.json()["keyframe"] == 1 and r.json()["field"] == "t"
+        r = c.post("/api/sequences/run", json={"keyframes": [{"t": 0, "yaw": 0}, {"t": 0.1, "yaw": 170}]})
+        assert r.status_code == 422 and r.json()["field"] == "yaw" and r.json()["quantity"] in ("speed", "accel")
+        assert emu_log.count("speed_control") == 0 and emu_log.count("position_control") == 0
+        r = c.post("/api/sequences/run", json={"keyframes": [{"t": 0, "yaw": 0}, {"t": 3, "yaw": 45}]})
+        assert r.status_code == 200 and r.json()["duration"] >= 3
+        wait_until(lambda: emu.state.attitude.yaw > 5, 4.0)
+        st = c.get("/api/sequences/status").json()["sequence"]
+        assert st["state"] == "running" and st["t"] > 0
+        assert c.get("/api/state").json()["mode"]["control"] == "sequence"
+        r = c.post("/api/sequences/stop", json={})
+        assert r.status_code == 200 and r.json()["was_running"] is True
+        wait_until(lambda: not emu.state.speed_control, 0.5)
+        assert c.get("/api/sequences/status").json()["sequence"]["state"] == "stopped"
+
+
+def test_presets_are_kept_in_the_preset_file(serve_factory: Callable[..., Server], tmp_path: Path) -> None:
+    srv = serve_factory()
+    with srv.client() as c:
+        assert c.post("/api/presets", json={"name": "kept"}).status_code == 200
+        r = c.post("/api/presets", json={"name": "no spaces"})
+        assert r.status_code == 422 and r.json()["field"] == "name"
+    assert "kept" in (tmp_path / "presets.json").read_text()

@@ -42,7 +42,12 @@ sync_api = pytest.importorskip("playwright.sync_api", reason="the test extra ins
 def browser(tmp_path: Path) -> Iterator[Any]:
     with sync_api.sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(
-            str(tmp_path / "profile"), executable_path=CHROMIUM, args=ARGS, headless=True, has_touch=True, bypass_csp=True
+            str(tmp_path / "profile"),
+            executable_path=CHROMIUM,
+            args=ARGS,
+            headless=True,
+            has_touch=True,
+            bypass_csp=True,
         )
         try:
             yield ctx
@@ -81,9 +86,7 @@ def test_attitude_on_the_page_matches_the_emulator(server: Server, emu: Emulator
     assert page.is_hidden("#banner") and page.js_errors == []
 
 
-def test_drag_joystick_moves_release_stops_within_300_ms_recenter(
-    server: Server, emu: Emulator, browser: Any
-) -> None:
+def test_drag_joystick_moves_release_stops_within_300_ms_recenter(server: Server, emu: Emulator, browser: Any) -> None:
     page = open_dashboard(browser, server.url)
     box = page.locator("#joystick").bounding_box()
     cx, cy = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2

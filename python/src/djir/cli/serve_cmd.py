@@ -70,7 +70,7 @@ class SurfaceSpec:
 
 
 def _check_http(ctx: ServeContext) -> None:
-    from ..serve.server import is_loopback, parse_listen  # noqa: PLC0415 - needs djir[serve]
+    from ..serve.server import is_loopback, parse_listen
 
     try:
         host, _port = parse_listen(ctx.params["http"])
@@ -151,9 +151,16 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
     metavar="HZ",
     help="How often the attitude is read from the gimbal.",
 )
+@click.option(
+    "--presets",
+    "presets_file",
+    type=click.Path(dir_okay=False),
+    metavar="FILE",
+    help="Preset file shared with `djir preset` [default: ~/.config/djir/presets.json; env DJIR_PRESETS].",
+)
 @global_options(subcommand=True)
 @_serve_options
-def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, **params: Any) -> None:
+def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, presets_file: str | None, **params: Any) -> None:
     """Serve the web dashboard, the REST + WebSocket API and other surfaces on one gimbal.
 
     \b
@@ -172,8 +179,10 @@ def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, **params: An
         raise CliError(f"djir serve needs the serve extra: pip install 'djir[serve]' ({exc})") from None
 
     from ..core import CoreConfig
+    from ..motion import PresetStore
 
     config = CoreConfig(lock_owner_s=lock_owner, poll_hz=poll_hz)
+    presets = PresetStore(presets_file)
 
     async def body(g: Gimbal) -> None:
         from ..core import GimbalCore
@@ -184,7 +193,7 @@ def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, **params: An
             loop.add_signal_handler(sig, stop.set)
         plugins: list[SurfacePlugin] = []
         try:
-            async with GimbalCore(g, config) as core:
+            async with GimbalCore(g, config, presets=presets) as core:
                 try:
                     for spec in SURFACES:
                         plugin = spec.make(ctx)

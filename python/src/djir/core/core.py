@@ -84,6 +84,7 @@ from ..errors import (
     NotReadyError,
     TransportError,
 )
+from ..motion import MotionFileError, MotionLimits, PlanLimitError, PresetNotFoundError, Sequence, execute, plan
 from ..protocol.commands import FOCUS_MAX
 from .presets import MemoryPresetStore, Pose, PresetStoreLike, check_preset_name
 from .telemetry import Owner, Telemetry
@@ -345,22 +346,48 @@ class Surface:
         att = self.core.snapshot().attitude
         if att is None:
             raise NotReadyError("preset_save: no attitude known yet")
-        pose = Pose(att.yaw, att.roll, att.pitch)
-        self._guard(lambda: self.core._store_set(name, pose))
-        self.commands += 1
+        pose = Pose(yaw=att.yaw, pitch=att.pitch, roll=att.roll)
+        self._guard(lambda: self.core._presets.save(name, pose))
+        self._count_plain()
         return pose
 
     async def preset_delete(self, name: str) -> bool:
+        """Delete preset ``name``; False if there was none."""
         self._check()
         self._guard(lambda: check_preset_name(name))
-        self.commands += 1
-        return self.core._presets.delete(name)
+        self._count_plain()
+        try:
+            self.core._presets.delete(name)
+        except PresetNotFoundError:
+            return False
+        return True
 
     async def preset_goto(self, name: str, time: float = 2.0) -> Pose:
+        """Move to preset ``name`` (its axes that are set) over ``time`` seconds."""
         self._check()
         pose: Pose = self._guard(lambda: self.core._preset(name))
-        await self.move(yaw=pose.yaw, pitch=pose.pitch, roll=pose.roll, time=time)
+        w = pose.wrapped()
+        await self.move(yaw=w.yaw, pitch=w.pitch, roll=w.roll, time=time)
         return pose
+
+    async def run_sequence(self, sequence: Sequence | dict[str, Any], *, stretch: bool = False) -> dict[str, Any]:
+        """Start a keyframe sequence (:class:`djir.motion.Sequence` or its dict form); returns
+        ``{"duration": s, "keyframes": n}`` at once. Checked and planned against the gimbal's
+        limits before anything moves (:class:`~djir.motion.MotionFileError`,
+        :class:`~djir.motion.PlanLimitError`). Any later motion command from any surface,
+        ``stop_sequence()``, or the core's exit stops it (the executor zeroes and releases)."""
+        self._check()
+        seq = self._guard(lambda: sequence if isinstance(sequence, Sequence) else Sequence.from_dict(sequence))
+        return await self.core._start_sequence(self, seq, stretch)
+
+    async def stop_sequence(self) -> bool:
+        """Stop a running sequence (True if one was running)."""
+        self._check()
+        self.core._claim(self)
+        return await self.core._cancel_run("stopped")
+
+    def _count_plain(self) -> None:
+        self.core._count(self)
 
     async def close(self) -> None:
         """Detach. If this surface owns control: zero speed and release at once."""
@@ -372,7 +399,7 @@ class Surface:
     def _guard(self, fn: Callable[[], Any]) -> Any:
         try:
             return fn()
-        except FieldRangeError:
+        except (FieldRangeError, MotionFileError, PlanLimitError):
             self.rejected += 1
             self.core._rejected += 1
             raise
@@ -445,6 +472,8 @@ class GimbalCore:
         self._speed_messages = 0
         self._releases = 0
         self._release_errors = 0
+        self._run: asyncio.Task[None] | None = None
+        self._run_info: dict[str, Any] | None = None
 
     # -- life cycle ---------------------------------------------------------------------------
 
@@ -485,6 +514,7 @@ class GimbalCore:
         self._stopped = True
         try:
             try:
+                await asyncio.shield(self._cancel_run("core exit"))
                 await asyncio.shield(self._release("core exit"))
             finally:
                 self._running = False
@@ -559,6 +589,10 @@ class GimbalCore:
             self._owner = None
             self._dirty = True
             await asyncio.shield(self._release(f"{s.kind} {s.name!r} closed"))
+            # a sequence started by a surface that went away keeps running only for HTTP
+            # (fire-and-forget REST); a WebSocket or bridge client leaving stops it
+            if s.kind != "http":
+                await asyncio.shield(self._cancel_run(f"{s.kind} {s.name!r} closed"))
 
     def _claim(self, s: Surface) -> None:
         """Arbitration: ``s`` becomes the owner, or ControlDeniedError."""
@@ -638,6 +672,7 @@ class GimbalCore:
     async def _motion(self, s: Surface, fn: Callable[[Gimbal], Awaitable[None]]) -> None:
         self._claim(s)
         self._error_if_disconnected()
+        await self._cancel_run(f"superseded by {s.kind} {s.name!r}")
         async with self._lock:
             await self._release("superseded by a move")
             if self._owner is not s:  # someone else claimed control while we waited
@@ -659,6 +694,8 @@ class GimbalCore:
             e = self._error
             raise CommandTimeoutError(e.command, e.timeout, e.attempts)
         self._speed_messages += 1
+        if self._run is not None and not self._run.done():
+            await self._cancel_run(f"superseded by {s.kind} {s.name!r}")
         while self._releasing is not None:  # a release in flight goes first
             await asyncio.shield(self._releasing)
         if self._owner is not s:
@@ -699,6 +736,7 @@ class GimbalCore:
     async def _stop(self, s: Surface) -> None:
         self._claim(s)
         self._error_if_disconnected()
+        await self._cancel_run(f"stopped by {s.kind} {s.name!r}")
         if self._stream is not None or self._releasing is not None:
             await self._release("stop")
         else:
@@ -737,23 +775,87 @@ class GimbalCore:
     # -- presets ------------------------------------------------------------------------------
 
     def presets(self) -> dict[str, Pose]:
-        out: dict[str, Pose] = {}
-        for name in self._presets.names():
-            p = self._presets.get(name)
-            if p is not None:
-                out[name] = _as_pose(p)
-        return out
+        """Every preset, by name."""
+        return self._presets.list()
 
     def _preset(self, name: object) -> Pose:
         n = check_preset_name(name)
-        p = self._presets.get(n)
-        if p is None:
-            known = ", ".join(self._presets.names()) or "none saved yet"
-            raise FieldRangeError("name", name, f"a saved preset ({known})")
-        return _as_pose(p)
+        try:
+            return self._presets.get(n)
+        except PresetNotFoundError:
+            known = ", ".join(self._presets.list()) or "none saved yet"
+            raise FieldRangeError("name", name, f"a saved preset ({known})") from None
 
-    def _store_set(self, name: str, pose: Pose) -> None:
-        self._presets.set(name, pose)
+    # -- sequences ----------------------------------------------------------------------------
+
+    async def _start_sequence(self, s: Surface, seq: Sequence, stretch: bool) -> dict[str, Any]:
+        self._error_if_disconnected()
+        limits = await MotionLimits.from_gimbal(self.gimbal)
+        p = s._guard(lambda: plan(seq, limits=limits, stretch=stretch))
+        self._claim(s)
+        async with self._lock:
+            await self._release("superseded by a sequence")
+            await self._cancel_run("superseded by another sequence")
+            if self._owner is not s:
+                raise ControlDeniedError(self._owner.info if self._owner else s.info, 0.0)
+            loop = asyncio.get_running_loop()
+            info: dict[str, Any] = {
+                "state": "running",
+                "by": s.name,
+                "duration": round(p.duration, 3),
+                "keyframes": len(seq.keyframes),
+                "started": time.time(),
+                "t": 0.0,
+                "error": None,
+                "result": None,
+            }
+            self._run_info = info
+
+            def progress(ev: Any) -> None:
+                info["t"] = round(float(ev.t), 3)
+                self._dirty = True
+
+            async def body() -> None:
+                try:
+                    result = await execute(self.gimbal, p, on_progress=progress)
+                    info["state"] = "done"
+                    info["result"] = result.to_dict() if hasattr(result, "to_dict") else None
+                except asyncio.CancelledError:
+                    if info["state"] == "running":
+                        info["state"] = "stopped"
+                    raise
+                except DjirError as exc:
+                    info["state"] = "failed"
+                    info["error"] = str(exc)
+                finally:
+                    info["ended"] = time.time()
+                    if self._control == "sequence":
+                        self._control = "idle"
+                    self._dirty = True
+
+            self._control = "sequence"
+            self._dirty = True
+            task = loop.create_task(body(), name="djir-core-sequence")
+            task.add_done_callback(_retrieve)
+            self._run = task
+        return {"duration": info["duration"], "keyframes": info["keyframes"]}
+
+    async def _cancel_run(self, why: str) -> bool:
+        """Stop a running sequence (its executor zeroes and releases); True if one ran."""
+        task = self._run
+        if task is None or task.done():
+            return False
+        if self._run_info is not None:
+            self._run_info["state"] = "stopped"
+            self._run_info["error"] = why
+        task.cancel()
+        with contextlib.suppress(BaseException):
+            await asyncio.shield(task)
+        return True
+
+    def sequence_status(self) -> dict[str, Any] | None:
+        """The running (or last) sequence: state running/done/stopped/failed, t, duration..."""
+        return None if self._run_info is None else dict(self._run_info)
 
     # -- telemetry ----------------------------------------------------------------------------
 
@@ -790,6 +892,7 @@ class GimbalCore:
             control=self._control,
             speed=None if stream is None else _ypr(stream.target),
             owner=None if owner is None else owner.info,
+            sequence=self.sequence_status(),
             monotonic=mono,
         )
 

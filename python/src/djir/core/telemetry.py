@@ -5,9 +5,10 @@ telemetry message (``docs/serve.md``)::
 
     {"attitude": {"yaw": .., "roll": .., "pitch": ..}, "joint": {...},   # degrees
      "timestamps": {"attitude": <unix s>, "joint": .., "limits": .., ...},
-     "mode": {"control": "idle" | "speed" | "position", "speed": {"yaw": .., ...} | null},
+     "mode": {"control": "idle" | "speed" | "position" | "sequence", "speed": {"yaw": .., ...} | null},
      "limits": {...}, "stiffness": {...}, "camera": {"recording": bool} | null,
      "focus": {"position": 0..4095} | null, "owner": {"name": .., "kind": ..} | null,
+     "sequence": {"state": "running" | "done" | "stopped" | "failed", "t": .., "duration": ..} | null,
      "connected": bool, "error": str | null, "seq": n, "time": <unix s>}
 
 The JSON text is computed once per snapshot (:attr:`Telemetry.json`), however many
@@ -65,6 +66,8 @@ class Telemetry:
     control: str = "idle"
     speed: tuple[float, float, float] | None = None
     owner: Owner | None = None
+    #: The running (or last) keyframe sequence: state, t, duration, by, error, result.
+    sequence: dict[str, Any] | None = None
     #: ``time.monotonic()`` when the snapshot was made (for latency measurements).
     monotonic: float = field(default_factory=_monotonic)
 
@@ -100,6 +103,7 @@ class Telemetry:
                 "speed": None if sp is None else {"yaw": sp[0], "roll": sp[1], "pitch": sp[2]},
             },
             "owner": None if self.owner is None else self.owner.as_dict(),
+            "sequence": self.sequence,
             "timestamps": {
                 "attitude": self.attitude_time,
                 "joint": self.joint_time,

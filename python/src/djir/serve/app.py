@@ -42,6 +42,7 @@ from ..errors import (
     NotReadyError,
     TransportError,
 )
+from ..motion import MotionFileError, PlanLimitError
 
 __all__ = ["create_app", "ServeOptions", "FIELD_RANGES", "WS_MAX_MESSAGE", "WS_MAX_RATE"]
 
@@ -65,7 +66,7 @@ FIELD_RANGES: dict[str, str] = {
     "action": "shutter, record_start, record_stop",
     "relative": "true or false",
     "rate": f"0..{MAX_RATE_HZ:g} Hz",
-    "name": "1..64 characters: letters, digits, '_', '-', '.', inner spaces",
+    "name": "1..64 letters, digits, '_', '.', '-' (starting with a letter or digit)",
 }
 
 _CLIENT_RE = re.compile(r"[^A-Za-z0-9_.\-]")
@@ -134,7 +135,7 @@ class GotoRequest(BaseModel):
 
 class PresetSaveRequest(BaseModel):
     model_config = _STRICT
-    name: Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\- ]{1,64}$")]
+    name: Annotated[str, Field(min_length=1, max_length=64, description="letters, digits, '_', '.', '-'")]
 
 
 class Ack(BaseModel):
@@ -160,9 +161,9 @@ def _validation_body(errors: list[dict[str, Any]]) -> dict[str, Any]:
 
 def create_app(core: GimbalCore, options: ServeOptions | None = None) -> FastAPI:
     """The FastAPI application serving ``core`` (wrap it in :class:`Guard` to serve it)."""
-    opts = options or ServeOptions()
     stats = ServerStats()
     http_surfaces: dict[str, Surface] = {}
+    pending: set[asyncio.Future[None]] = set()
     static_dir = resources.files("djir.serve") / "static"
 
     app = FastAPI(
@@ -189,7 +190,9 @@ def create_app(core: GimbalCore, options: ServeOptions | None = None) -> FastAPI
             if len(http_surfaces) >= MAX_HTTP_SURFACES:  # forget the oldest (it owns nothing lasting)
                 old_key = next(iter(http_surfaces))
                 old = http_surfaces.pop(old_key)
-                asyncio.ensure_future(old.close())
+                closing = asyncio.ensure_future(old.close())
+                pending.add(closing)
+                closing.add_done_callback(pending.discard)
             s = core.attach(name=key, kind="http")
             http_surfaces[key] = s
         return s
@@ -213,6 +216,18 @@ def create_app(core: GimbalCore, options: ServeOptions | None = None) -> FastAPI
     async def on_range(request: Request, exc: FieldRangeError) -> JSONResponse:
         count("422")
         return JSONResponse({"error": str(exc), "field": exc.field, "allowed": exc.allowed}, 422)
+
+    @app.exception_handler(MotionFileError)
+    async def on_motion_file(request: Request, exc: MotionFileError) -> JSONResponse:
+        count("422")
+        where = {k: getattr(exc, k, None) for k in ("keyframe", "field", "line")}
+        return JSONResponse({"error": str(exc), "allowed": "the sequence format of docs/motion.md", **where}, 422)
+
+    @app.exception_handler(PlanLimitError)
+    async def on_plan_limit(request: Request, exc: PlanLimitError) -> JSONResponse:
+        count("422")
+        body = {"error": str(exc), "field": exc.axis, "keyframe": exc.keyframe, "quantity": exc.quantity}
+        return JSONResponse({**body, "value": exc.value, "limit": exc.limit, "allowed": f"<= {exc.limit:g}"}, 422)
 
     @app.exception_handler(ControlDeniedError)
     async def on_denied(request: Request, exc: ControlDeniedError) -> JSONResponse:
@@ -281,7 +296,7 @@ def create_app(core: GimbalCore, options: ServeOptions | None = None) -> FastAPI
         return ack()
 
     @app.get("/api/presets", summary="Saved presets: name -> pose (degrees)")
-    async def presets() -> dict[str, dict[str, float]]:
+    async def presets() -> dict[str, dict[str, float | None]]:
         return {n: {"yaw": p.yaw, "roll": p.roll, "pitch": p.pitch} for n, p in core.presets().items()}
 
     @app.post("/api/presets", summary="Save the current attitude as a preset")
@@ -302,6 +317,21 @@ def create_app(core: GimbalCore, options: ServeOptions | None = None) -> FastAPI
             count("404")
             return JSONResponse({"error": f"no preset named {name!r}", "field": "name"}, 404)  # type: ignore[return-value]
         return {"ok": True}
+
+    @app.post("/api/sequences/run", summary="Run a keyframe sequence (the docs/motion.md format)")
+    async def sequence_run(request: Request, body: Annotated[dict[str, Any], Body()]) -> dict[str, Any]:
+        stretch = request.query_params.get("stretch") in ("1", "true")
+        started = await surface_for(request).run_sequence(body, stretch=stretch)
+        return {"ok": True, **started}
+
+    @app.get("/api/sequences/status", summary="The running (or last) sequence")
+    async def sequence_status() -> dict[str, Any]:
+        return {"sequence": core.sequence_status()}
+
+    @app.post("/api/sequences/stop", summary="Stop the running sequence (zero speed, release)")
+    async def sequence_stop(request: Request) -> dict[str, Any]:
+        was = await surface_for(request).stop_sequence()
+        return {"ok": True, "was_running": was}
 
     @app.get("/api/stats", summary="Counters of the core and the server")
     async def get_stats(request: Request) -> dict[str, Any]:

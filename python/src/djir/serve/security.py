@@ -79,6 +79,8 @@ class Guard:
     token: str | None = None
     loopback: bool = True
     max_body: int = 16 * 1024
+    #: Larger limits for some paths (a keyframe sequence may be long).
+    path_limits: dict[str, int] = field(default_factory=lambda: {"/api/sequences/run": 256 * 1024})
     stats: GuardStats = field(default_factory=GuardStats)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
@@ -135,6 +137,7 @@ class Guard:
                 self.stats.bad_content_type += 1
                 await self._reject(scope, send, 415, f"Content-Type must be application/json (got {ctype!r})")
                 return
+        limit = self.path_limits.get(path, self.max_body)
         length = headers.get("content-length")
         if length is not None:
             try:
@@ -142,9 +145,9 @@ class Guard:
             except ValueError:
                 await self._reject(scope, send, 400, f"Content-Length {length!r} is not a number")
                 return
-            if n > self.max_body:
+            if n > limit:
                 self.stats.too_large += 1
-                await self._reject(scope, send, 413, f"request body of {n} bytes exceeds the limit of {self.max_body}")
+                await self._reject(scope, send, 413, f"request body of {n} bytes exceeds the limit of {limit}")
                 return
 
         # Read the (small) body here, so a chunked body over the limit is refused too.
@@ -157,9 +160,9 @@ class Guard:
                     return
                 body = msg.get("body", b"")
                 size += len(body)
-                if size > self.max_body:
+                if size > limit:
                     self.stats.too_large += 1
-                    await self._reject(scope, send, 413, f"request body exceeds the limit of {self.max_body} bytes")
+                    await self._reject(scope, send, 413, f"request body exceeds the limit of {limit} bytes")
                     return
                 chunks.append(body)
                 if not msg.get("more_body", False):

@@ -111,9 +111,10 @@
       $("yaw-needle").setAttribute("transform", `rotate(${a.yaw})`);
     }
     const mode = t.mode || {};
+    const seq = t.sequence;
     $("mode").textContent = mode.control === "speed" && mode.speed
       ? `speed ${fmt(mode.speed.yaw)} / ${fmt(mode.speed.pitch)} / ${fmt(mode.speed.roll)} °/s`
-      : mode.control || "idle";
+      : mode.control === "sequence" && seq ? `sequence ${fmt(seq.t)} / ${fmt(seq.duration)} s` : mode.control || "idle";
     if (t.connected) {
       setPill($("conn"), "gimbal connected", "pill-ok");
       if (bannerState.startsWith("Gimbal")) showBanner("");
