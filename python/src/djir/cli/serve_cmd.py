@@ -226,4 +226,3 @@ def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, presets_file
                 loop.remove_signal_handler(sig)
 
     run(settings, body)
-
