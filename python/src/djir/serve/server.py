@@ -91,7 +91,9 @@ class HttpSurface:
         guard = Guard(app, token=self.options.token, loopback=self.options.loopback, max_body=self.options.max_body)
         app.state.guard_stats = guard.stats
         family = socket.AF_INET6 if ":" in self.host else socket.AF_INET
-        sock = socket.socket(family, socket.SOCK_STREAM)
+        # IPPROTO_TCP explicitly: asyncio sets TCP_NODELAY on accepted connections only for
+        # sockets whose proto says TCP (proto 0 left Nagle on: +40 ms per keep-alive response)
+        sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)
         try:
             sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             sock.bind((self.host, self.port))
