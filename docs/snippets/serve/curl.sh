@@ -6,7 +6,9 @@ JSON='Content-Type: application/json'
 
 curl -sf "${URL}api/state"                                            # attitude, joint, mode, owner...
 curl -sf -X POST "${URL}api/move" -H "$JSON" -d '{"yaw": 30, "pitch": -10, "time": 2}'
+sleep 2                                      # a move is acknowledged at once and takes "time" s
 curl -sf -X POST "${URL}api/move" -H "$JSON" -d '{"yaw": 15, "relative": true, "time": 1}'
+sleep 1.2
 curl -sf -X POST "${URL}api/presets" -H "$JSON" -d '{"name": "door"}'        # save the attitude
 curl -sf -X POST "${URL}api/recenter" -H "$JSON" -d '{}'
 curl -sf -X POST "${URL}api/presets/door/goto" -H "$JSON" -d '{"time": 2}'
