@@ -35,13 +35,28 @@ def emu(pty_emulator: Emulator) -> Emulator:
 
 
 @pytest.fixture
-def serve_factory(emu: Emulator, tmp_path: Path) -> Iterator[Callable[..., Server]]:
+def own_emu(pty_emulator: Emulator) -> Emulator:
+    """This test's own emulator (the one ``serve_factory`` servers drive), also in modules
+    that share one server."""
+    return pty_emulator
+
+
+def _stop_all(started: list[Server]) -> None:
+    for srv in started:
+        srv.stop()
+        for pipe in (srv.proc.stdout, srv.proc.stderr):
+            if pipe is not None:
+                pipe.close()
+
+
+@pytest.fixture
+def serve_factory(own_emu: Emulator, tmp_path: Path) -> Iterator[Callable[..., Server]]:
     started: list[Server] = []
     presets = str(tmp_path / "presets.json")  # never the user's own preset file
 
     def make(*args: str, token: str | None = None, env_token: str | None = None) -> Server:
         srv = start_server(
-            ["-i", "slcan", "-c", str(emu.pty_path), *args], token=token, env_token=env_token, presets=presets
+            ["-i", "slcan", "-c", str(own_emu.pty_path), *args], token=token, env_token=env_token, presets=presets
         )
         started.append(srv)
         return srv
@@ -49,11 +64,29 @@ def serve_factory(emu: Emulator, tmp_path: Path) -> Iterator[Callable[..., Serve
     try:
         yield make
     finally:
-        for srv in started:
-            srv.stop()
-            for pipe in (srv.proc.stdout, srv.proc.stderr):
-                if pipe is not None:
-                    pipe.close()
+        _stop_all(started)
+
+
+@pytest.fixture(scope="module")
+def shared_emu() -> Iterator[Emulator]:
+    """One emulator for a whole module (modules whose tests leave no lasting state)."""
+    emu = Emulator.on_pty(EmulatorConfig())
+    emu.start()
+    try:
+        yield emu
+    finally:
+        emu.stop()
+
+
+@pytest.fixture(scope="module")
+def shared_server(shared_emu: Emulator, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Server]:
+    """One ``djir serve`` for a whole module, on ``shared_emu``."""
+    presets = str(tmp_path_factory.mktemp("presets") / "presets.json")
+    srv = start_server(["-i", "slcan", "-c", str(shared_emu.pty_path)], presets=presets)
+    try:
+        yield srv
+    finally:
+        _stop_all([srv])
 
 
 @pytest.fixture
@@ -64,3 +97,8 @@ def server(serve_factory: Callable[..., Server]) -> Server:
 @pytest.fixture
 def emu_log(emu: Emulator) -> EmuLog:
     return EmuLog(emu)
+
+
+@pytest.fixture
+def own_emu_log(own_emu: Emulator) -> EmuLog:
+    return EmuLog(own_emu)

@@ -39,9 +39,10 @@ class Server:
     def ws_url(self) -> str:
         return "ws" + self.url[4:] + "api/ws"
 
-    def client(self, **kw: object) -> httpx.Client:
-        headers = {"Authorization": f"Bearer {self.token}"} if self.token else {}
-        return httpx.Client(base_url=self.url, headers=headers, timeout=5.0, **kw)  # type: ignore[arg-type]
+    def client(self, headers: dict[str, str] | None = None) -> httpx.Client:
+        h = {"Authorization": f"Bearer {self.token}"} if self.token else {}
+        h.update(headers or {})
+        return httpx.Client(base_url=self.url, headers=h, timeout=5.0)
 
     def stop(self, sig: int = 15, timeout: float = 15.0) -> int:
         if self.proc.poll() is None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable, Iterator
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -38,21 +37,41 @@ if not os.path.exists(CHROMIUM):
 sync_api = pytest.importorskip("playwright.sync_api", reason="the test extra installs playwright")
 
 
-@pytest.fixture
-def browser(tmp_path: Path) -> Iterator[Any]:
+@pytest.fixture(scope="module")
+def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    """One headless Chromium (a fresh profile) for the module."""
+    profile = tmp_path_factory.mktemp("chromium-profile")
     with sync_api.sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(
-            str(tmp_path / "profile"),
-            executable_path=CHROMIUM,
-            args=ARGS,
-            headless=True,
-            has_touch=True,
-            bypass_csp=True,
+            str(profile), executable_path=CHROMIUM, args=ARGS, headless=True, has_touch=True, bypass_csp=True
         )
         try:
             yield ctx
         finally:
             ctx.close()
+
+
+@pytest.fixture
+def browser(chromium: Any) -> Iterator[Any]:
+    """The browser; every page a test opened is closed after it (its WebSocket with it)."""
+    before = set(chromium.pages)
+    yield chromium
+    for page in chromium.pages:
+        if page not in before:
+            page.close()
+
+
+# One server and emulator for the module (each test leaves the gimbal released and idle).
+@pytest.fixture
+def emu(shared_emu: Emulator) -> Iterator[Emulator]:
+    yield shared_emu
+    wait_until(lambda: not shared_emu.state.speed_control and shared_emu.state.motion == "idle", 3.0)
+    shared_emu.set_handle(0.0, 0.0, 0.0)
+
+
+@pytest.fixture
+def server(shared_server: Server, emu: Emulator) -> Server:
+    return shared_server
 
 
 def open_dashboard(browser: Any, url: str, width: int = 1280, height: int = 860) -> Any:
@@ -146,8 +165,9 @@ def test_keyboard_drives_and_buttons_act(server: Server, emu: Emulator, browser:
     page.wait_for_function("document.getElementById('record-label').textContent === 'Stop recording'")
     page.click("#record")
     wait_until(lambda: not emu.state.recording)
+    photos = emu.state.photos
     page.click("#shutter")
-    wait_until(lambda: emu.state.photos == 1)
+    wait_until(lambda: emu.state.photos == photos + 1)
     page.fill("#preset-name", "door")
     page.click("#preset-form button")
     page.wait_for_selector("[data-preset='door']")
@@ -156,8 +176,9 @@ def test_keyboard_drives_and_buttons_act(server: Server, emu: Emulator, browser:
 
 
 def test_banner_when_the_gimbal_and_when_the_server_go_away(
-    serve_factory: Callable[..., Server], emu: Emulator, browser: Any
+    serve_factory: Callable[..., Server], own_emu: Emulator, browser: Any
 ) -> None:
+    emu = own_emu
     from djir.emulator import Faults
 
     srv = serve_factory("--timeout", "0.1")
@@ -173,7 +194,8 @@ def test_banner_when_the_gimbal_and_when_the_server_go_away(
     assert page.text_content("#conn") == "server unreachable"
 
 
-def test_page_with_a_token(serve_factory: Callable[..., Server], emu: Emulator, browser: Any) -> None:
+def test_page_with_a_token(serve_factory: Callable[..., Server], own_emu: Emulator, browser: Any) -> None:
+    emu = own_emu
     srv = serve_factory(token="page-token")
     page = browser.new_page()
     r = page.goto(srv.url)

@@ -8,7 +8,7 @@ import os
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -19,6 +19,20 @@ from djir.emulator import Emulator
 ROOT = Path(__file__).resolve().parents[3]
 SNIPPETS = ROOT / "docs" / "snippets" / "serve"
 pytestmark = pytest.mark.skipif(shutil.which("curl") is None, reason="the examples use curl (apt package curl)")
+
+
+# One server and emulator for the module's tests that need no server of their own (each
+# leaves the gimbal released and idle); the others use serve_factory and own_emu.
+@pytest.fixture
+def emu(shared_emu: Emulator) -> Iterator[Emulator]:
+    yield shared_emu
+    wait_until(lambda: not shared_emu.state.speed_control and shared_emu.state.motion == "idle", 5.0)
+    shared_emu.set_handle(0.0, 0.0, 0.0)
+
+
+@pytest.fixture
+def server(shared_server: Server, emu: Emulator) -> Server:
+    return shared_server
 
 
 def run(script: str, env: dict[str, str] | None = None, timeout: float = 60) -> subprocess.CompletedProcess[str]:
@@ -41,12 +55,13 @@ def test_start_example(tmp_path: Path) -> None:
 
 
 def test_curl_examples(server: Server, emu: Emulator, emu_log: EmuLog) -> None:
+    photos = emu.state.photos
     p = run("curl.sh", {"DJIR_URL": server.url})
     out = p.stdout
     assert '"attitude"' in out and '"ok":true' in out and '"door"' in out
     last = json.loads(out[out.rfind("{") :])
     assert last["field"] == "pitch" and "-55..145" in last["allowed"]
-    assert emu.state.photos == 1
+    assert emu.state.photos == photos + 1
     wait_until(lambda: emu.state.focus.position == 2048)
     assert emu_log.count("position_control") == 3  # two moves and the preset goto, not the bad one
     wait_until(lambda: abs(emu.state.attitude.yaw - 45.0) < 0.2, 5.0)  # the preset: 30 + 15

@@ -10,16 +10,35 @@ import subprocess
 import sys
 import textwrap
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import httpx
 import pytest
 from serve_support import EmuLog, Server, wait_until
 from websockets.exceptions import ConnectionClosed, InvalidStatus
-from websockets.sync.client import ClientConnection, connect
+from websockets.sync.client import ClientConnection
+from websockets.sync.client import connect as _connect
 
 from djir.emulator import Emulator
+
+
+# One server and emulator for the module (each test leaves the gimbal released and idle).
+@pytest.fixture
+def emu(shared_emu: Emulator) -> Iterator[Emulator]:
+    yield shared_emu
+    wait_until(lambda: not shared_emu.state.speed_control and shared_emu.state.motion == "idle", 3.0)
+    shared_emu.set_handle(0.0, 0.0, 0.0)
+
+
+@pytest.fixture
+def server(shared_server: Server, emu: Emulator) -> Server:
+    return shared_server
+
+
+def connect(url: str, **kw: Any) -> ClientConnection:
+    """A client that buffers what it has not read yet, so closing never waits on a full queue."""
+    return _connect(url, max_queue=None, close_timeout=2, **kw)
 
 
 def recv_json(ws: ClientConnection, timeout: float = 5.0) -> dict[str, object]:
@@ -210,8 +229,9 @@ def test_bad_messages_get_errors_naming_the_field_and_send_nothing(
 
 
 def test_websocket_needs_the_token_in_the_header_or_query(
-    serve_factory: Callable[..., Server], emu: Emulator, emu_log: EmuLog
+    serve_factory: Callable[..., Server], own_emu: Emulator
 ) -> None:
+    emu = own_emu
     srv = serve_factory(token="tok-123")
     for url, headers in (
         (srv.ws_url, {}),

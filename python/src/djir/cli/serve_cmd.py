@@ -28,6 +28,7 @@ import click
 from ._exit import CliError, UsageFailure
 from ._session import run
 from ._settings import Settings, get_settings, global_options
+from .listen import is_loopback, parse_listen
 
 if TYPE_CHECKING:
     from ..client.gimbal import Gimbal
@@ -86,7 +87,7 @@ def _check_http(ctx: ServeContext) -> None:
 
 def _make_http(ctx: ServeContext) -> SurfacePlugin:
     from ..serve.app import ServeOptions
-    from ..serve.server import HttpSurface, is_loopback, parse_listen
+    from ..serve.server import HttpSurface
 
     host, port = parse_listen(ctx.params["http"])
     opts = ServeOptions(token=ctx.token, loopback=is_loopback(host))
