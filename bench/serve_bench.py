@@ -98,9 +98,7 @@ async def fanout(url: str, pid: int) -> dict[str, float]:
     done = asyncio.Event()
 
     async def client(i: int) -> None:
-        async with websockets.connect(
-            ws_url + f"&client=bench{i}", max_queue=None
-        ) as ws:
+        async with websockets.connect(ws_url + f"&client=bench{i}", max_queue=None) as ws:
             await ws.recv()  # hello
             while not done.is_set():
                 try:
@@ -201,9 +199,7 @@ def deadman(url: str, emu: Emulator, quiet: bool) -> list[float]:
                 t0 = time.monotonic()
                 os.kill(p.pid, signal.SIGKILL)
             took = wait(lambda: not emu.state.speed_control, 2.0)
-            out.append(
-                float("inf") if took is None else (time.monotonic() - t0) * 1000.0
-            )
+            out.append(float("inf") if took is None else (time.monotonic() - t0) * 1000.0)
         finally:
             p.kill()
             p.wait()
@@ -221,9 +217,7 @@ def main() -> int:
         ok = ok and cond
         return "ok" if cond else "MISSED"
 
-    print(
-        f"serve bench on {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}"
-    )
+    print(f"serve bench on {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}")
     proc, url = start_server("--sim")
     try:
         f = asyncio.run(fanout(url, proc.pid))
@@ -235,9 +229,7 @@ def main() -> int:
             f"  latency p50 {f['p50']:.2f} ms, p99 {f['p99']:.2f} ms (target <= 20 ms: {verdict(f['p99'] <= 20)}), "
             f"max {f['max']:.1f} ms"
         )
-        print(
-            f"  server CPU {f['cpu']:.1f} % of one core (target <= 50 %: {verdict(f['cpu'] <= 50)})"
-        )
+        print(f"  server CPU {f['cpu']:.1f} % of one core (target <= 50 %: {verdict(f['cpu'] <= 50)})")
         print(
             f"  delivered rate {f['per_client_hz']:.1f} Hz of {RATE_HZ} ({verdict(f['per_client_hz'] >= 0.9 * RATE_HZ)})"
         )
