@@ -230,13 +230,11 @@ def main() -> int:
             f"max {f['max']:.1f} ms"
         )
         print(f"  server CPU {f['cpu']:.1f} % of one core (target <= 50 %: {verdict(f['cpu'] <= 50)})")
-        print(
-            f"  delivered rate {f['per_client_hz']:.1f} Hz of {RATE_HZ} ({verdict(f['per_client_hz'] >= 0.9 * RATE_HZ)})"
-        )
+        rate_ok = verdict(f["per_client_hz"] >= 0.9 * RATE_HZ)
+        print(f"  delivered rate {f['per_client_hz']:.1f} Hz of {RATE_HZ} ({rate_ok})")
         r = rest_moves(url)
-        print(
-            f"REST move accepted: p50 {r['p50']:.2f} ms (target <= 5 ms: {verdict(r['p50'] <= 5)}), p99 {r['p99']:.2f} ms"
-        )
+        rest_ok = verdict(r["p50"] <= 5)
+        print(f"REST move accepted: p50 {r['p50']:.2f} ms (target <= 5 ms: {rest_ok}), p99 {r['p99']:.2f} ms")
     finally:
         stop(proc)
 
