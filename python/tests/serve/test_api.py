@@ -294,6 +294,7 @@ def test_sequences_run_status_stop_and_bad_sequences(server: Server, emu: Emulat
 def test_presets_are_kept_in_the_preset_file(serve_factory: Callable[..., Server], tmp_path: Path) -> None:
     srv = serve_factory()
     with srv.client() as c:
+        wait_until(lambda: c.get("/api/state").json()["attitude"] is not None)  # saving needs an attitude
         assert c.post("/api/presets", json={"name": "kept"}).status_code == 200
         r = c.post("/api/presets", json={"name": "no spaces"})
         assert r.status_code == 422 and r.json()["field"] == "name"

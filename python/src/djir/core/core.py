@@ -52,8 +52,20 @@ Each subscriber has a small buffer that drops its oldest snapshots when it falls
 
 Additions to the lead's contract: ``CoreConfig.speed_rate_hz`` (refresh rate of the
 speed stream to the gimbal), ``slow_poll_s``, ``enable_push``, ``max_speed_dps``,
-``queue_size``; ``Surface.preset_delete``; ``GimbalCore.emulator`` (the in-process
-emulator of ``open(sim=True)``); ``Telemetry.json`` (the JSON text, made once per snapshot).
+``queue_size``; ``Surface.preset_delete``, ``Surface.run_sequence`` /
+``stop_sequence`` (a :mod:`djir.motion` keyframe sequence run by the core: any other
+motion command, from any surface, stops it; so does its surface closing, except HTTP);
+``GimbalCore.sequence_status()`` and ``Telemetry.sequence``; ``Telemetry.control`` may be
+``"sequence"``; ``GimbalCore.emulator`` (the in-process emulator of ``open(sim=True)``);
+``Telemetry.json`` (the JSON text, made once per snapshot).
+
+Changes: ``Pose`` is :class:`djir.motion.Pose` (re-exported as ``djir.core.Pose``; its axes
+may be None, a preset goto moves only the axes it has). The preset store is anything with
+:class:`djir.motion.PresetStore`'s methods (``save/get/list/delete``); a bare core keeps
+presets in memory (:class:`~djir.core.presets.MemoryPresetStore`), ``djir serve`` in the
+file ``djir preset`` uses. ``speed()`` on a core that has lost the gimbal raises the
+poller's :class:`~djir.errors.CommandTimeoutError` (a held speed would otherwise look
+accepted).
 """
 
 from __future__ import annotations
