@@ -6,12 +6,19 @@ port), so scripts can find it. Ctrl-C and SIGTERM stop every surface, release co
 exit 0.
 
 Surfaces are plug-ins: :data:`SURFACES` lists a :class:`SurfaceSpec` per kind (the HTTP one
-here; the bridges and the ROS 2 node add theirs with one line). A spec contributes its
-command-line options and a factory that returns a started-able :class:`SurfacePlugin`, or
-None when its options leave it off. Plug-ins start in list order after the core and stop in
-reverse order before it; they must never touch the gimbal except through core surfaces::
+here; the bridges and the ROS 2 node add theirs with one line in that list: the options
+are attached to the command when this module is imported, so appending later has no
+effect). A spec contributes its command-line options and a factory that returns a
+:class:`SurfacePlugin` (``start(core)`` / ``stop()``), or None when its options leave it
+off; ``check`` validates the options before the bus is opened. Keep the spec's module
+light (click only) and import heavy libraries inside ``make``. Plug-ins start in list order
+after the core and stop in reverse order before it (also on Ctrl-C/SIGTERM, and if one
+fails to start); they never touch the gimbal except through core surfaces::
 
-    SURFACES.append(SurfaceSpec("visca", [click.Option(["--visca"], metavar="HOST:PORT")], make_visca))
+    VISCA_SURFACE = SurfaceSpec(
+        "visca", [click.Option(["--visca"], metavar="HOST:PORT", help="...")], make_visca, check_visca
+    )
+    SURFACES: list[SurfaceSpec] = [HTTP_SURFACE, VISCA_SURFACE]
 """
 
 from __future__ import annotations
