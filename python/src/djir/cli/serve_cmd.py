@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import click
 
 from ._exit import CliError, UsageFailure
+from ._limits import ApiRange
 from ._session import run
 from ._settings import Settings, get_settings, global_options
 from .listen import is_loopback, parse_listen
@@ -136,6 +137,15 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
     return f
 
 
+def _core_range(lo: str, hi: str, unit: str) -> ApiRange:
+    def bounds() -> tuple[float, float]:
+        from ..core import core
+
+        return (float(getattr(core, lo)), float(getattr(core, hi)))
+
+    return ApiRange(bounds, unit=unit, source=f"djir.core.core:{lo},{hi}")
+
+
 @click.command("serve")
 @click.option(
     "--token",
@@ -145,7 +155,7 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
 )
 @click.option(
     "--lock-owner",
-    type=click.FloatRange(0.0, 3600.0),
+    type=_core_range("LOCK_OWNER_MIN_S", "LOCK_OWNER_MAX_S", "seconds"),
     default=0.0,
     show_default=True,
     metavar="SECONDS",
@@ -153,7 +163,7 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
 )
 @click.option(
     "--poll-hz",
-    type=click.FloatRange(1.0, 100.0),
+    type=_core_range("POLL_MIN_HZ", "POLL_MAX_HZ", "Hz"),
     default=50.0,
     show_default=True,
     metavar="HZ",

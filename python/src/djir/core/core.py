@@ -124,6 +124,9 @@ POSITION_RANGE: dict[str, tuple[float, float]] = {
 }
 #: Longest move (0E/00 time_for_action: uint8 in 0.1 s).
 MAX_TIME_S = 25.5
+#: ``CoreConfig`` ranges (the ``djir serve`` options take theirs from here).
+LOCK_OWNER_MIN_S, LOCK_OWNER_MAX_S = 0.0, 3600.0
+POLL_MIN_HZ, POLL_MAX_HZ = 1.0, 100.0
 #: Fastest telemetry subscription.
 MAX_RATE_HZ = 50.0
 MIN_RATE_HZ = 0.1
@@ -175,8 +178,8 @@ class CoreConfig:
 
     def __post_init__(self) -> None:
         _number("deadman_s", self.deadman_s, 0.02, 0.45, "seconds (below the gimbal's 0.5 s fail-safe)")
-        _number("poll_hz", self.poll_hz, 1.0, 100.0, "Hz")
-        _number("lock_owner_s", self.lock_owner_s, 0.0, 3600.0, "seconds")
+        _number("poll_hz", self.poll_hz, POLL_MIN_HZ, POLL_MAX_HZ, "Hz")
+        _number("lock_owner_s", self.lock_owner_s, LOCK_OWNER_MIN_S, LOCK_OWNER_MAX_S, "seconds")
         _number("speed_rate_hz", self.speed_rate_hz, 8.0, 200.0, "Hz")
         _number("slow_poll_s", self.slow_poll_s, 0.1, 60.0, "seconds")
         _number("max_speed_dps", self.max_speed_dps, 0.1, 360.0, "degrees/s")
