@@ -345,3 +345,21 @@ async def test_sequence_runs_reports_and_is_stopped_by_another_surfaces_move(
     await a.close()
     await wait_for(lambda: not emu.state.speed_control, 0.5)
     assert core.sequence_status()["state"] == "stopped"  # type: ignore[index]
+
+
+async def test_a_move_overtaken_while_waiting_its_turn_is_refused_not_dropped(
+    core: GimbalCore, realtime_emulator: Emulator
+) -> None:
+    a = core.attach("slow", "http")
+    b = core.attach("fast", "http")
+    async with core._lock:  # a command in flight: both moves must wait their turn
+        ta = asyncio.create_task(a.move(yaw=-30.0, time=0.1))
+        await asyncio.sleep(0.01)
+        tb = asyncio.create_task(b.move(yaw=30.0, time=0.1))
+        await asyncio.sleep(0.01)
+    with pytest.raises(ControlDeniedError, match="not sent") as e:
+        await ta
+    assert e.value.superseded and e.value.owner.name == "fast"
+    await tb
+    await wait_for(lambda: abs(realtime_emulator.state.attitude.yaw - 30.0) < 0.2)
+    assert core.stats["superseded"] == 1

@@ -137,15 +137,22 @@ _CAMERA: dict[str, str] = {"shutter": "shutter", "record_start": "start_recordin
 
 class ControlDeniedError(ClientError):
     """Another surface holds control (``CoreConfig.lock_owner_s``): ``owner`` names it and
-    ``retry_after`` says how many seconds until its lock lapses."""
+    ``retry_after`` says how many seconds until its lock lapses. Also raised (with
+    ``superseded`` True, ``retry_after`` 0) for a command that another surface's command
+    overtook while it waited its turn: it was not sent."""
 
-    def __init__(self, owner: Owner, retry_after: float) -> None:
+    def __init__(self, owner: Owner, retry_after: float, *, superseded: bool = False) -> None:
         self.owner = owner
         self.retry_after = retry_after
-        super().__init__(
-            f"control is held by {owner.kind} surface {owner.name!r} for another {retry_after:.2f} s "
-            "(lock_owner_s); try again later"
-        )
+        self.superseded = superseded
+        if superseded:
+            text = f"not sent: {owner.kind} surface {owner.name!r} took control while this command waited its turn"
+        else:
+            text = (
+                f"control is held by {owner.kind} surface {owner.name!r} for another {retry_after:.2f} s "
+                "(lock_owner_s); try again later"
+            )
+        super().__init__(text)
 
 
 def _number(field: str, value: object, lo: float, hi: float, unit: str) -> float:
@@ -489,6 +496,7 @@ class GimbalCore:
         self._release_errors = 0
         self._run: asyncio.Task[None] | None = None
         self._run_info: dict[str, Any] | None = None
+        self._superseded = 0
 
     # -- life cycle ---------------------------------------------------------------------------
 
@@ -690,8 +698,10 @@ class GimbalCore:
         await self._cancel_run(f"superseded by {s.kind} {s.name!r}")
         async with self._lock:
             await self._release("superseded by a move")
-            if self._owner is not s:  # someone else claimed control while we waited
-                return
+            if self._owner is not s:  # someone else claimed control while we waited: not sent
+                self._superseded += 1
+                owner = self._owner.info if self._owner is not None else s.info
+                raise ControlDeniedError(owner, 0.0, superseded=True)
             self._control = "position"
             self._dirty = True
             await fn(self.gimbal)
@@ -713,7 +723,8 @@ class GimbalCore:
             await self._cancel_run(f"superseded by {s.kind} {s.name!r}")
         while self._releasing is not None:  # a release in flight goes first
             await asyncio.shield(self._releasing)
-        if self._owner is not s:
+        if self._owner is not s:  # overtaken while waiting: this speed is not applied (counted)
+            self._superseded += 1
             return
         stream = self._stream
         if stream is None:
@@ -812,7 +823,8 @@ class GimbalCore:
             await self._release("superseded by a sequence")
             await self._cancel_run("superseded by another sequence")
             if self._owner is not s:
-                raise ControlDeniedError(self._owner.info if self._owner else s.info, 0.0)
+                self._superseded += 1
+                raise ControlDeniedError(self._owner.info if self._owner else s.info, 0.0, superseded=True)
             loop = asyncio.get_running_loop()
             info: dict[str, Any] = {
                 "state": "running",
@@ -1002,6 +1014,7 @@ class GimbalCore:
             "speed_messages": self._speed_messages,
             "deadman_expiries": self._deadman_expiries,
             "denials": self._denials,
+            "superseded": self._superseded,
             "owner_changes": self._owner_changes,
             "rejected_input": self._rejected,
             "releases": self._releases,
