@@ -299,3 +299,15 @@ def test_presets_are_kept_in_the_preset_file(serve_factory: Callable[..., Server
         r = c.post("/api/presets", json={"name": "no spaces"})
         assert r.status_code == 422 and r.json()["field"] == "name"
     assert "kept" in (tmp_path / "presets.json").read_text()
+
+
+def test_without_the_serve_extra_it_says_how_to_install_it(tmp_path: Path) -> None:
+    shadow = tmp_path / "fastapi"
+    shadow.mkdir()
+    (shadow / "__init__.py").write_text("raise ImportError(\"No module named 'fastapi'\")\n")
+    env = {"PATH": "/usr/bin:/bin", "PYTHONPATH": str(tmp_path)}
+    p = subprocess.run(
+        [sys.executable, "-m", "djir.cli.main", "serve", "--sim"], capture_output=True, text=True, timeout=30, env=env
+    )
+    assert p.returncode == 1 and "pip install 'djir[serve]'" in p.stderr and "fastapi" in p.stderr
+    assert "Traceback" not in p.stderr and p.stdout == ""

@@ -79,8 +79,6 @@ class SurfaceSpec:
 
 
 def _check_http(ctx: ServeContext) -> None:
-    from ..serve.server import is_loopback, parse_listen
-
     try:
         host, _port = parse_listen(ctx.params["http"])
     except ValueError as exc:
@@ -189,10 +187,11 @@ def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, presets_file
     """
     settings = get_settings()
     ctx = ServeContext(settings, _validate_token(token), dict(params))
+    for spec in SURFACES:
+        if spec.check is not None:
+            spec.check(ctx)
     try:
-        for spec in SURFACES:
-            if spec.check is not None:
-                spec.check(ctx)
+        import djir.serve  # noqa: F401  (FastAPI, uvicorn, websockets)
     except ImportError as exc:
         raise CliError(f"djir serve needs the serve extra: pip install 'djir[serve]' ({exc})") from None
 
