@@ -5,8 +5,9 @@
 one worker task. The codecs are in :mod:`djir.bridges.visca_protocol`; docs/visca.md has
 the command table and the unit mapping.
 
-Replies: a command gets ``ACK`` (``90 41 FF``) then ``completion`` (``90 51 FF``) when done,
-or ``90 61 41 FF`` (command not executable) when the core refused it (out of range,
+Replies: a command is executed first (handed to the core), then gets ``ACK`` (``90 41 FF``)
+and ``completion`` (``90 51 FF``; for an absolute/relative move when its time has run), or
+only ``90 61 41 FF`` (command not executable) when the core refused it (out of range,
 another surface holds a lock, the gimbal does not answer); an inquiry gets ``90 50 .. FF``.
 An unsupported or malformed VISCA message gets ``90 60 02 FF`` (syntax error); a wrong
 header length ``90 60 01 FF`` (message length); an unknown payload type the control error
@@ -262,9 +263,10 @@ class ViscaBridge:
             self._once("unsupported", "VISCA: device setting command %s unsupported", pkt.payload.hex(" "))
             self._reply(addr, vp.PayloadType.REPLY, seq, vp.error(vp.ErrorCode.SYNTAX))
             return
-        inquiry = pkt.payload_type == vp.PayloadType.INQUIRY
+        # The 8x 01 / 8x 09 byte decides command or inquiry: controllers in the wild (the
+        # visca-over-ip package among them) send inquiries with the command payload type.
         try:
-            address, cmd = vp.parse_message(pkt.payload, inquiry=inquiry)
+            address, cmd = vp.parse_message(pkt.payload)
         except vp.ViscaSyntaxError as exc:
             self._once(exc.reason, "VISCA: syntax error from %s: %s", addr, exc)
             self._reply(addr, vp.PayloadType.REPLY, seq, vp.error(vp.ErrorCode.SYNTAX))
@@ -342,7 +344,6 @@ class ViscaBridge:
                 self._once("lens_" + lens, "VISCA: %s commands are not executable (lens = %s)", lens, self.config.lens)
                 self._reply(addr, vp.PayloadType.REPLY, seq, vp.error(vp.ErrorCode.NOT_EXECUTABLE, 1, address))
                 return
-        self._reply(addr, vp.PayloadType.REPLY, seq, vp.ack(1, address))
         self._finish_pending(p, address)
         ok = True
         if isinstance(cmd, vp.PanTiltDrive):
@@ -361,6 +362,7 @@ class ViscaBridge:
             p.drive = None
             ok = await self._position(p, seq, address, cmd)
             if ok:
+                self._reply(addr, vp.PayloadType.REPLY, seq, vp.ack(1, address))
                 return  # completion when the move's time has run
         elif isinstance(cmd, vp.PanTiltHome):
             p.drive = None
@@ -379,8 +381,16 @@ class ViscaBridge:
         elif isinstance(cmd, vp.FocusDirect):
             p.lens_dir = 0
             ok = await self._run(p, lambda s: s.focus(cmd.position))
-        reply = vp.completion(1, b"", address) if ok else vp.error(vp.ErrorCode.NOT_EXECUTABLE, 1, address)
-        self._reply(addr, vp.PayloadType.REPLY, seq, reply)
+        self._done(addr, seq, address, ok)
+
+    def _done(self, addr: Any, seq: int, address: int, ok: bool) -> None:
+        """Executed: ACK then completion. Refused: the error alone, no ACK (as Sony's heads
+        do for "command not executable"), so a client waiting for the first reply sees it."""
+        if ok:
+            self._reply(addr, vp.PayloadType.REPLY, seq, vp.ack(1, address))
+            self._reply(addr, vp.PayloadType.REPLY, seq, vp.completion(1, b"", address))
+        else:
+            self._reply(addr, vp.PayloadType.REPLY, seq, vp.error(vp.ErrorCode.NOT_EXECUTABLE, 1, address))
 
     async def _run(self, p: _Peer, fn: Any) -> bool:
         """Run ``fn(surface)``; a DjirError (range, denied, timeout, disconnected) -> False."""
