@@ -188,7 +188,7 @@ class GamepadBridge:
             return
         self._driving = True
         self._ensure_ticker()
-        await self._call("speed", lambda s: s.speed(yaw=sp.yaw, pitch=sp.pitch, roll=sp.roll))
+        await self._send_speed(sp)
 
     async def _action(self, a: Action) -> None:
         if a.name == "recenter":
@@ -221,8 +221,10 @@ class GamepadBridge:
             if s is None or s.closed or not s.is_owner:
                 self._driving = False  # someone else took over; a new stick move takes it back
                 break
-            sp = self.mapper.speed
-            await self._call("speed", lambda s: s.speed(yaw=sp.yaw, pitch=sp.pitch, roll=sp.roll))
+            await self._send_speed(self.mapper.speed)
+
+    async def _send_speed(self, sp: Speed) -> None:
+        await self._call("speed", lambda s: s.speed(yaw=sp.yaw, pitch=sp.pitch, roll=sp.roll))
 
     async def unplugged_now(self, exc: BaseException | None = None) -> None:
         """The pad went away: zero, release, forget the stick state."""
