@@ -112,6 +112,11 @@ HTTP_SURFACE = SurfaceSpec(
 #: the first line on stdout). Bridges and the ROS 2 node append theirs.
 SURFACES: list[SurfaceSpec] = [HTTP_SURFACE]
 
+# --- bridges: VISCA, OSC, FreeD, gamepad (djir.bridges.serve_plugins; owned by the bridges) ---
+from ..bridges.serve_plugins import specs as _bridge_specs  # noqa: E402
+
+SURFACES += _bridge_specs(SurfaceSpec)
+
 
 def _validate_token(token: str | None) -> str | None:
     if token is None or token == "":
