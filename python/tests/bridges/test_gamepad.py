@@ -6,8 +6,12 @@ from __future__ import annotations
 
 import asyncio
 import errno
+import glob
+import subprocess
+import sys
 import time
 from collections.abc import AsyncIterator
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -161,3 +165,21 @@ async def test_another_surface_takes_over_the_pad_does_not_fight(
     # moving the stick again takes control back
     await feed(pad, stick(ecodes.ABS_X, 20000))
     await wait_for(lambda: emu.state.speed_control and emu.state.velocity.yaw > 0)
+
+
+def _djir(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "djir.cli.main", *args], capture_output=True, text=True, timeout=60)
+
+
+def test_gamepad_command_fails_fast_and_clearly(tmp_path: Path) -> None:
+    p = _djir("gamepad", "--sim", "/dev/input/event-none")
+    assert p.returncode == 1 and "cannot open /dev/input/event-none" in p.stderr
+    bad = tmp_path / "pad.json"
+    bad.write_text('{"buttons": {"BTN_SOUTH": "launch"}}')
+    p = _djir("gamepad", "--sim", "--mapping", str(bad))
+    assert p.returncode == 2 and "not an action" in p.stderr
+    p = _djir("serve", "--sim", "--http", "127.0.0.1:0", "--gamepad", "/dev/input/event-none")
+    assert p.returncode == 1 and "--gamepad: cannot open" in p.stderr
+    if not glob.glob("/dev/input/event*"):
+        p = _djir("gamepad", "--sim")
+        assert p.returncode == 1 and "no gamepad found" in p.stderr

@@ -87,8 +87,12 @@ def find_gamepad() -> str:
         keys = set(caps.get(EV_KEY, []))
         if CODES["ABS_X"] in abs_codes and keys & {CODES["BTN_SOUTH"], CODES["BTN_TRIGGER"]}:
             return str(path)
-    where = "no /dev/input/event* devices readable" if not paths else f"none of {len(paths)} input devices"
-    raise GamepadError(f"no gamepad found ({where} has sticks and gamepad buttons); name one: djir gamepad DEVICE")
+    why = (
+        "there is no readable /dev/input/event* device"
+        if not paths
+        else f"none of the {len(paths)} readable input devices has sticks and gamepad buttons"
+    )
+    raise GamepadError(f"no gamepad found: {why}; plug one in, or name its device (/dev/input/eventN)")
 
 
 def open_device(path: str) -> DeviceLike:

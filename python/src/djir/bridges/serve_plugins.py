@@ -202,6 +202,15 @@ def _check(ctx: Any) -> None:
     """All bridge options, before the bus is opened (usage errors exit 2, nothing opened)."""
     for make in (_make_visca, _make_osc, _make_freed, _make_gamepad):
         make(ctx, warn=False)
+    if ctx.params.get("gamepad") is not None:  # fail before the bus is opened
+        from ..cli._exit import CliError
+        from .gamepad import GamepadError, find_gamepad, open_device
+
+        try:
+            ctx.params["gamepad"] = ctx.params["gamepad"] or find_gamepad()
+            open_device(ctx.params["gamepad"]).close()
+        except GamepadError as exc:
+            raise CliError(f"--gamepad: {exc}") from None
     if ctx.params.get("osc") is not None:
         try:
             import pythonosc  # noqa: F401

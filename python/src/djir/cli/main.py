@@ -18,6 +18,7 @@ from ._settings import Settings, global_options
 from .decode_cmd import decode_cmd
 from .demo_cmd import demo_cmd
 from .frame_cmd import frame_group
+from .gamepad_cmd import gamepad_cmd
 from .gimbal_cmds import COMMANDS
 from .motion_cmds import COMMANDS as MOTION_COMMANDS
 from .serve_cmd import serve_cmd
@@ -60,6 +61,7 @@ cli.add_command(watch_cmd)
 cli.add_command(sim_cmd)
 cli.add_command(demo_cmd)
 cli.add_command(serve_cmd)
+cli.add_command(gamepad_cmd)
 
 
 def main() -> None:
