@@ -222,3 +222,4 @@ def serve_cmd(token: str | None, lock_owner: float, poll_hz: float, **params: An
                 loop.remove_signal_handler(sig)
 
     run(settings, body)
+

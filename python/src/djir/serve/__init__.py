@@ -8,13 +8,4 @@ from .app import FIELD_RANGES, ServeOptions, create_app
 from .security import Guard
 from .server import HttpSurface, is_loopback, parse_listen, url_for
 
-__all__ = [
-    "create_app",
-    "ServeOptions",
-    "Guard",
-    "HttpSurface",
-    "parse_listen",
-    "is_loopback",
-    "url_for",
-    "FIELD_RANGES",
-]
+__all__ = ["create_app", "ServeOptions", "Guard", "HttpSurface", "parse_listen", "is_loopback", "url_for", "FIELD_RANGES"]
