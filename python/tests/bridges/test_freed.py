@@ -103,3 +103,14 @@ def test_config_is_checked() -> None:
         FreedConfig(camera_id=300)
     with pytest.raises(FieldRangeError, match="port"):
         FreedConfig(port=0)
+
+
+async def test_inverted_axes(core: GimbalCore, udp_sink: UdpSink) -> None:
+    s = core.attach("t", "test")
+    await s.move(yaw=20.0, pitch=10.0, time=0.2)
+    await asyncio.sleep(0.5)
+    cfg = FreedConfig(port=udp_sink.port, invert_pan=True, invert_tilt=True)
+    async with FreedSender(core, cfg):
+        d = decode(await udp_sink.next())
+    assert d.pan == pytest.approx(-20.0, abs=1e-4) and d.tilt == pytest.approx(-10.0, abs=1e-4)
+    await s.close()

@@ -248,3 +248,24 @@ async def test_another_surface_takes_over_and_the_drive_does_not_fight(
         assert emu.state.velocity.yaw == pytest.approx(5.0)
     assert core.owner is other
     await other.close()
+
+
+async def test_invert_pan_and_tilt(core: GimbalCore, realtime_emulator: Emulator, udp_sink: UdpSink) -> None:
+    emu = realtime_emulator
+    async with ViscaBridge(core, ViscaConfig(port=0, invert_pan=True, invert_tilt=True)) as b:
+        udp_sink.send(packet(0x0100, 1, "81 01 06 01 08 08 02 01 ff"), b.address)  # right + up
+        await wait_for(lambda: emu.state.speed_control and emu.state.velocity.yaw != 0)
+        assert emu.state.velocity.yaw < 0 and emu.state.velocity.pitch < 0
+        udp_sink.send(packet(0x0100, 2, "81 01 06 01 08 08 03 03 ff"), b.address)
+        await wait_for(lambda: not emu.state.speed_control)
+        # absolute pan +10 deg with invert -> yaw -10; the inquiry reports +10 back
+        udp_sink.send(packet(0x0100, 3, "81 01 06 02 18 18 00 00 06 04 00 00 00 00 ff"), b.address)
+        await wait_for(lambda: abs(emu.state.attitude.yaw + 10.0) < 0.05 and emu.state.motion == "idle", 3.0)
+        await wait_for(lambda: (a := core.snapshot().attitude) is not None and abs(a.yaw + 10.0) < 0.05)
+        udp_sink.packets.clear()
+        udp_sink.send(packet(0x0110, 4, "81 09 06 12 ff"), b.address)
+        while True:
+            reply = await udp_sink.next()
+            if reply[4:8] == (4).to_bytes(4, "big"):
+                break
+        assert reply == packet(0x0111, 4, "90 50 00 00 06 04 00 00 00 00 ff")

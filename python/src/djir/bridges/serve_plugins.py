@@ -4,8 +4,9 @@
 gets the ``SurfaceSpec`` class passed in, so neither imports the other at import time::
 
     --visca HOST:PORT  [--visca-max-speed DEG/S] [--visca-drive-timeout S] [--visca-lens focus|zoom]
+                       [--visca-invert-pan] [--visca-invert-tilt]
     --osc HOST:PORT    [--osc-reply HOST:PORT] [--osc-rate HZ]
-    --freed HOST:PORT  [--freed-camera-id N] [--freed-rate HZ]
+    --freed HOST:PORT  [--freed-camera-id N] [--freed-rate HZ] [--freed-invert-pan] [--freed-invert-tilt]
     --gamepad [DEVICE] [--gamepad-mapping FILE]
 
 VISCA and OSC have no authentication: listening beyond loopback lets anyone on that network
@@ -149,6 +150,8 @@ def _make_visca(ctx: Any, warn: bool = True) -> ViscaPlugin | None:
             max_speed_dps=p["visca_max_speed"],
             drive_timeout_s=p["visca_drive_timeout"],
             lens=p["visca_lens"],
+            invert_pan=p["visca_invert_pan"],
+            invert_tilt=p["visca_invert_tilt"],
         )
     )
 
@@ -181,7 +184,15 @@ def _make_freed(ctx: Any, warn: bool = True) -> FreedPlugin | None:
         from ..cli._exit import UsageFailure
 
         raise UsageFailure("invalid value for --freed: the port is where FreeD goes, it cannot be 0")
-    return FreedPlugin(FreedConfig(host=host, port=port, camera_id=p["freed_camera_id"], rate_hz=p["freed_rate"]))
+    cfg = FreedConfig(
+        host=host,
+        port=port,
+        camera_id=p["freed_camera_id"],
+        rate_hz=p["freed_rate"],
+        invert_pan=p["freed_invert_pan"],
+        invert_tilt=p["freed_invert_tilt"],
+    )
+    return FreedPlugin(cfg)
 
 
 def _make_gamepad(ctx: Any, warn: bool = True) -> GamepadPlugin | None:
@@ -231,6 +242,8 @@ def specs(spec_cls: Any) -> list[Any]:
                      metavar="S", help="A VISCA pan-tilt drive not repeated or stopped within this stops."),
         click.Option(["--visca-lens"], type=click.Choice(["focus", "zoom"]), default="focus", show_default=True,
                      help="Which VISCA lens commands drive the focus motor."),
+        click.Option(["--visca-invert-pan"], is_flag=True, help="Swap VISCA left and right (drives, positions)."),
+        click.Option(["--visca-invert-tilt"], is_flag=True, help="Swap VISCA up and down."),
     ]  # fmt: skip
     osc = [
         click.Option(["--osc"], metavar="HOST:PORT", help="Receive OSC on this UDP address."),
@@ -244,6 +257,8 @@ def specs(spec_cls: Any) -> list[Any]:
                      metavar="N", help="FreeD camera ID."),
         click.Option(["--freed-rate"], type=hz, default=50.0, show_default=True, metavar="HZ",
                      help="FreeD messages per second (25..60)."),
+        click.Option(["--freed-invert-pan"], is_flag=True, help="Send FreeD pan as minus the gimbal's yaw."),
+        click.Option(["--freed-invert-tilt"], is_flag=True, help="Send FreeD tilt as minus the gimbal's pitch."),
     ]  # fmt: skip
     gamepad = [
         click.Option(["--gamepad"], is_flag=False, flag_value="", default=None, metavar="[DEVICE]",
