@@ -188,7 +188,7 @@ def _start_run(tmp: Path, channel: str, path: str) -> subprocess.Popen[str]:
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
 def test_signal_stops_and_releases_across_processes(tmp_path: Path, sim_process: Any, sig: int) -> None:
     """``djir run`` against ``djir sim --pty`` in another process (slcan): a signal mid-move
-    stops it, the gimbal's log shows the release, the exit code is 130."""
+    stops it, the gimbal's log shows the release; exit 130 (Ctrl-C) or 143 (SIGTERM)."""
     if not DJIR.exists():
         pytest.skip("console script not installed")
     path = write(tmp_path, "long.json", LONG)
@@ -200,7 +200,7 @@ def test_signal_stops_and_releases_across_processes(tmp_path: Path, sim_process:
     sent = time.monotonic()
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=10)
-    assert proc.returncode == 130, err
+    assert proc.returncode == (130 if sig == signal.SIGINT else 143), err
     assert time.monotonic() - sent < 3.0
     deadline = time.monotonic() + 3
     while not any("speed control released" in ln for ln in sim_process.lines) and time.monotonic() < deadline:
