@@ -116,7 +116,10 @@ class OscBridge:
         peers = list(self._peers.values())
         self._peers.clear()
         for p in peers:
-            await p.surface.close()
+            try:
+                await p.surface.close()
+            except DjirError as exc:  # the core is gone or its release failed: logged there
+                log.debug("OSC: closing %s: %s", p.surface, exc)
 
     async def __aenter__(self) -> OscBridge:
         return await self.start()

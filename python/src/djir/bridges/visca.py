@@ -504,5 +504,8 @@ class ViscaBridge:
         p.drive = None
         p.lens_dir = 0
         if p.surface is not None:
-            await p.surface.close()
-            p.surface = None
+            s, p.surface = p.surface, None
+            try:
+                await s.close()
+            except DjirError as exc:  # the core is gone or its release failed: logged there
+                log.debug("VISCA: closing %s: %s", s, exc)
