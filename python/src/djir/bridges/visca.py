@@ -232,7 +232,7 @@ class ViscaBridge:
         try:
             pkt = vp.parse_packet(data)
         except vp.ViscaFrameError as exc:
-            self._once(exc.reason, "VISCA: %s from %s", exc, addr)
+            self._once(exc.reason, "%s (from %s)", exc, addr)
             if exc.sequence is None:
                 return  # short header: nothing to answer with
             if exc.reason == "unknown_payload_type":
