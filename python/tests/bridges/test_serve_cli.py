@@ -15,6 +15,7 @@ import time
 import urllib.request
 from collections.abc import AsyncIterator, Iterator
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -115,11 +116,16 @@ async def sink2() -> AsyncIterator[UdpSink]:
         transport.close()
 
 
-async def test_visca_against_djir_serve(serve_factory: Any, udp_sink: UdpSink, monkeypatch: pytest.MonkeyPatch) -> None:
+async def test_visca_against_djir_serve(
+    serve_factory: Any, udp_sink: UdpSink, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
     import visca_over_ip.camera
 
+    from djir.motion import PresetStore
+
     monkeypatch.setattr(visca_over_ip.camera, "socket", _SocketModule())
-    srv = serve_factory("--visca", "127.0.0.1:0", "--visca-drive-timeout", "0.4")
+    presets = tmp_path / "presets.json"
+    srv = serve_factory("--visca", "127.0.0.1:0", "--visca-drive-timeout", "0.4", "--presets", str(presets))
     host, port = srv.where["visca"]
     cam: Camera = await asyncio.to_thread(Camera, host, port)
     try:
@@ -127,6 +133,13 @@ async def test_visca_against_djir_serve(serve_factory: Any, udp_sink: UdpSink, m
         await wait_for(lambda: (a := srv.state()["attitude"]) and abs(a["yaw"] + 25.0) < 0.05, 5.0, "moved")
         assert await asyncio.to_thread(cam.get_pantilt_position) == (-250, 150)
         assert srv.state()["owner"]["kind"] == "visca"
+
+        # memory set/reset: the presets of the motion layer (the file `djir preset` uses)
+        await asyncio.to_thread(cam.save_preset, 5)
+        got = PresetStore(presets).get("5")
+        assert (got.yaw, got.pitch) == pytest.approx((-25.0, 15.0), abs=0.05)
+        await asyncio.to_thread(cam._send_command, "04 3F 00 05")  # memory reset
+        assert "5" not in PresetStore(presets).list()
 
         # drive once, never refreshed: moves, then stops by itself after the drive timeout
         await asyncio.to_thread(cam.pantilt, 10, 0)  # right
