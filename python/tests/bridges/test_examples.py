@@ -1,6 +1,6 @@
 """The bridge examples run against the bridges in process (the core on the emulator):
-examples/visca_control.py, examples/freed_monitor.py, examples/osc_sweep.py and the mapping
-file examples/gamepad_mapping.json."""
+examples/bridges/visca_control.py, examples/bridges/freed_monitor.py, examples/bridges/osc_sweep.py and the mapping
+file examples/bridges/gamepad_mapping.json."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from djir.emulator import Emulator
 
 from .conftest import wait_for
 
-EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
+EXAMPLES = Path(__file__).resolve().parents[3] / "examples" / "bridges"
 
 
 def load(name: str) -> ModuleType:

@@ -1,7 +1,7 @@
 """Print the FreeD D1 messages arriving on a UDP port: check ``djir serve --freed`` before
 pointing Unreal's Live Link FreeD (or Aximmetry, Zero Density) at it::
 
-    python examples/freed_monitor.py 127.0.0.1:40000 --count 5
+    python examples/bridges/freed_monitor.py 127.0.0.1:40000 --count 5
 
 Each line: camera id, pan, tilt, roll (degrees), focus (encoder), and whether the checksum
 was right. The message layout is in docs/freed.md.

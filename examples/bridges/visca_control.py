@@ -2,10 +2,10 @@
 
 Use it to check a ``djir serve --visca`` setup before pointing Companion, vMix or OBS at it::
 
-    python examples/visca_control.py 127.0.0.1:52381 position 30 -10   # pan 30, tilt -10 degrees
-    python examples/visca_control.py 127.0.0.1:52381 drive right 12 1.5 # speed byte 12 for 1.5 s
-    python examples/visca_control.py 127.0.0.1:52381 inquiry            # prints pan tilt (degrees)
-    python examples/visca_control.py 127.0.0.1:52381 home
+    python examples/bridges/visca_control.py 127.0.0.1:52381 position 30 -10   # pan 30, tilt -10 degrees
+    python examples/bridges/visca_control.py 127.0.0.1:52381 drive right 12 1.5 # speed byte 12 for 1.5 s
+    python examples/bridges/visca_control.py 127.0.0.1:52381 inquiry            # prints pan tilt (degrees)
+    python examples/bridges/visca_control.py 127.0.0.1:52381 home
 
 Every datagram is Sony's 8-byte header (payload type, payload length, sequence number) and a
 VISCA message ``81 .. FF``; the replies are printed in hex (``90 41 FF`` ACK, ``90 51 FF``

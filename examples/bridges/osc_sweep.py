@@ -3,7 +3,7 @@ telemetry: a slow yaw sweep with ``/djir/speed`` repeated at 20 Hz (the deadman 
 speed that is not repeated within 0.25 s), then ``/djir/recenter``::
 
     djir serve --sim --osc 127.0.0.1:9000 --osc-reply 127.0.0.1:9001
-    python examples/osc_sweep.py 127.0.0.1:9000 --listen 127.0.0.1:9001 --seconds 3
+    python examples/bridges/osc_sweep.py 127.0.0.1:9000 --listen 127.0.0.1:9001 --seconds 3
 """
 
 from __future__ import annotations
