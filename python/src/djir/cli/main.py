@@ -41,7 +41,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "gamepad": ("gamepad_cmd:gamepad_cmd", "Drive the gimbal with a Linux evdev gamepad (djir[bridges])."),
     "frame": (
         "frame_cmd:frame_group",
-        "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",
+        "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",  # noqa: E501
     ),
     "info": (
         "info_cmds:info_cmd",
