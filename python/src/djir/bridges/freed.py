@@ -31,6 +31,9 @@ __all__ = ["FreedConfig", "FreedSender", "DEFAULT_RATE_HZ"]
 
 log = logging.getLogger("djir.bridges.freed")
 DEFAULT_RATE_HZ = 50.0
+#: FreeD rates (``--freed-rate``) and camera IDs (``--freed-camera-id``).
+MIN_RATE_HZ, MAX_RATE_HZ = 25.0, 60.0
+MIN_CAMERA_ID, MAX_CAMERA_ID = 0, 255
 
 
 @dataclass(frozen=True)
@@ -47,11 +50,12 @@ class FreedConfig:
     def __post_init__(self) -> None:
         if isinstance(self.port, bool) or not isinstance(self.port, int) or not 1 <= self.port <= 65535:
             raise FieldRangeError("port", self.port, "1..65535")
-        if isinstance(self.camera_id, bool) or not isinstance(self.camera_id, int) or not 0 <= self.camera_id <= 255:
-            raise FieldRangeError("camera_id", self.camera_id, "0..255")
+        cid = self.camera_id
+        if isinstance(cid, bool) or not isinstance(cid, int) or not MIN_CAMERA_ID <= cid <= MAX_CAMERA_ID:
+            raise FieldRangeError("camera_id", cid, f"{MIN_CAMERA_ID}..{MAX_CAMERA_ID}")
         r = self.rate_hz
-        if isinstance(r, bool) or not isinstance(r, (int, float)) or not 25.0 <= r <= 60.0:
-            raise FieldRangeError("rate_hz", r, "25..60 Hz")
+        if isinstance(r, bool) or not isinstance(r, (int, float)) or not MIN_RATE_HZ <= r <= MAX_RATE_HZ:
+            raise FieldRangeError("rate_hz", r, f"{MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
         if self.source not in ("attitude", "joint"):
             raise FieldRangeError("source", self.source, "attitude or joint")
 

@@ -36,6 +36,8 @@ from .osc_protocol import ADDRESSES, OscArgError, check_args
 __all__ = ["OscConfig", "OscBridge", "build_message"]
 
 log = logging.getLogger("djir.bridges.osc")
+#: Telemetry rates (``--osc-rate``): the core's subscription limits.
+MIN_RATE_HZ, MAX_RATE_HZ = 0.1, 50.0
 #: distinct addresses remembered for counting/logging; beyond, unknown ones share one key
 MAX_FAULT_KEYS = 256
 
@@ -54,8 +56,8 @@ class OscConfig:
         if isinstance(self.port, bool) or not isinstance(self.port, int) or not 0 <= self.port <= 65535:
             raise FieldRangeError("port", self.port, "0..65535")
         r = self.rate_hz
-        if isinstance(r, bool) or not isinstance(r, (int, float)) or not 0.1 <= r <= 50.0:
-            raise FieldRangeError("rate_hz", r, "0.1..50 Hz")
+        if isinstance(r, bool) or not isinstance(r, (int, float)) or not MIN_RATE_HZ <= r <= MAX_RATE_HZ:
+            raise FieldRangeError("rate_hz", r, f"{MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
 
 
 def build_message(address: str, *args: float | int | str) -> bytes:

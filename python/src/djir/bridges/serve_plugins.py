@@ -233,30 +233,43 @@ def _check(ctx: Any) -> None:
 
 def specs(spec_cls: Any) -> list[Any]:
     """The bridges' ``SurfaceSpec`` entries for ``djir serve`` (pass the SurfaceSpec class)."""
-    hz = click.FloatRange(25.0, 60.0)
+    from ..cli._limits import ApiRange
+    from . import freed as fm
+    from . import osc as om
+    from . import visca as vm
+
+    v, o, f = "djir.bridges.visca", "djir.bridges.osc", "djir.bridges.freed"
     visca = [
         click.Option(["--visca"], metavar="HOST:PORT", help="Serve VISCA over IP (UDP; Sony's port is 52381)."),
-        click.Option(["--visca-max-speed"], type=click.FloatRange(1.0, 360.0), default=120.0, show_default=True,
-                     metavar="DEG/S", help="Speed of VISCA speed byte 0x18 (byte 1 is 0.5 deg/s)."),
-        click.Option(["--visca-drive-timeout"], type=click.FloatRange(0.1, 10.0), default=1.0, show_default=True,
-                     metavar="S", help="A VISCA pan-tilt drive not repeated or stopped within this stops."),
+        click.Option(["--visca-max-speed"], default=120.0, show_default=True, metavar="DEG/S",
+                     type=ApiRange(vm.MIN_MAX_SPEED_DPS, vm.MAX_MAX_SPEED_DPS, "deg/s",
+                                   source=f"{v}:MIN_MAX_SPEED_DPS,MAX_MAX_SPEED_DPS"),
+                     help="Speed of VISCA speed byte 0x18 (byte 1 is 0.5 deg/s)."),
+        click.Option(["--visca-drive-timeout"], default=1.0, show_default=True, metavar="S",
+                     type=ApiRange(vm.MIN_DRIVE_TIMEOUT_S, vm.MAX_DRIVE_TIMEOUT_S, "s",
+                                   source=f"{v}:MIN_DRIVE_TIMEOUT_S,MAX_DRIVE_TIMEOUT_S"),
+                     help="A VISCA pan-tilt drive not repeated or stopped within this stops."),
         click.Option(["--visca-lens"], type=click.Choice(["focus", "zoom"]), default="focus", show_default=True,
                      help="Which VISCA lens commands drive the focus motor."),
         click.Option(["--visca-invert-pan"], is_flag=True, help="Swap VISCA left and right (drives, positions)."),
         click.Option(["--visca-invert-tilt"], is_flag=True, help="Swap VISCA up and down."),
     ]  # fmt: skip
-    osc = [
+    osc_opts = [
         click.Option(["--osc"], metavar="HOST:PORT", help="Receive OSC on this UDP address."),
         click.Option(["--osc-reply"], metavar="HOST:PORT", help="Send OSC telemetry (/djir/attitude ...) here."),
-        click.Option(["--osc-rate"], type=click.FloatRange(0.1, 50.0), default=10.0, show_default=True,
-                     metavar="HZ", help="OSC telemetry rate."),
+        click.Option(["--osc-rate"], default=10.0, show_default=True, metavar="HZ",
+                     type=ApiRange(om.MIN_RATE_HZ, om.MAX_RATE_HZ, "Hz", source=f"{o}:MIN_RATE_HZ,MAX_RATE_HZ"),
+                     help="OSC telemetry rate."),
     ]  # fmt: skip
-    freed = [
+    freed_opts = [
         click.Option(["--freed"], metavar="HOST:PORT", help="Send FreeD D1 camera tracking to this UDP address."),
-        click.Option(["--freed-camera-id"], type=click.IntRange(0, 255), default=1, show_default=True,
-                     metavar="N", help="FreeD camera ID."),
-        click.Option(["--freed-rate"], type=hz, default=50.0, show_default=True, metavar="HZ",
-                     help="FreeD messages per second (25..60)."),
+        click.Option(["--freed-camera-id"], default=1, show_default=True, metavar="N",
+                     type=ApiRange(fm.MIN_CAMERA_ID, fm.MAX_CAMERA_ID, integer=True,
+                                   source=f"{f}:MIN_CAMERA_ID,MAX_CAMERA_ID"),
+                     help="FreeD camera ID."),
+        click.Option(["--freed-rate"], default=50.0, show_default=True, metavar="HZ",
+                     type=ApiRange(fm.MIN_RATE_HZ, fm.MAX_RATE_HZ, "Hz", source=f"{f}:MIN_RATE_HZ,MAX_RATE_HZ"),
+                     help="FreeD messages per second."),
         click.Option(["--freed-invert-pan"], is_flag=True, help="Send FreeD pan as minus the gimbal's yaw."),
         click.Option(["--freed-invert-tilt"], is_flag=True, help="Send FreeD tilt as minus the gimbal's pitch."),
     ]  # fmt: skip
@@ -267,7 +280,7 @@ def specs(spec_cls: Any) -> list[Any]:
     ]  # fmt: skip
     return [
         spec_cls("visca", visca, _make_visca, _check),
-        spec_cls("osc", osc, _make_osc),
-        spec_cls("freed", freed, _make_freed),
+        spec_cls("osc", osc_opts, _make_osc),
+        spec_cls("freed", freed_opts, _make_freed),
         spec_cls("gamepad", gamepad, _make_gamepad),
     ]

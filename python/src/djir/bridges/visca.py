@@ -41,6 +41,11 @@ __all__ = ["ViscaConfig", "ViscaBridge", "DEFAULT_PORT"]
 log = logging.getLogger("djir.bridges.visca")
 DEFAULT_PORT = 52381
 
+#: Bounds of :class:`ViscaConfig` fields that are ``djir serve`` options (the CLI takes its
+#: ranges from here).
+MIN_MAX_SPEED_DPS, MAX_MAX_SPEED_DPS = 1.0, 360.0
+MIN_DRIVE_TIMEOUT_S, MAX_DRIVE_TIMEOUT_S = 0.1, 10.0
+
 #: Focus/zoom motor units per second for lens drive speed 0..7 (full travel 4095 units in
 #: 27 s at speed 0, 3.4 s at speed 7).
 LENS_RATE = tuple(150 * (p + 1) for p in range(8))
@@ -76,8 +81,8 @@ class ViscaConfig:
                 raise FieldRangeError(name, v, f"{lo:g}..{hi:g}")
 
         rng("port", 0, 65535)
-        rng("max_speed_dps", 1.0, 360.0)
-        rng("drive_timeout_s", 0.1, 10.0)
+        rng("max_speed_dps", MIN_MAX_SPEED_DPS, MAX_MAX_SPEED_DPS)
+        rng("drive_timeout_s", MIN_DRIVE_TIMEOUT_S, MAX_DRIVE_TIMEOUT_S)
         rng("refresh_hz", 5.0, 100.0)
         rng("recall_time_s", 0.1, 25.5)
         rng("peer_timeout_s", 1.0, 3600.0)

@@ -38,7 +38,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "dial": ("move_cmds:dial_cmd", "Turn the dial input (0E/0A type 2) at VALUE, -1.0..1.0, for a time, then stop."),
     "focus": ("focus_cmds:focus_group", "The focus motor (0E/12): position 0..4095, calibration."),
     "follow": ("mode_cmds:follow_cmd", "Follow mode (0E/0E): lock, yaw_follow or sport."),
-    "gamepad": ("gamepad_cmd:gamepad_cmd", "Drive the gimbal with a Linux evdev gamepad (djir[bridges])."),
+    "gamepad": ("gamepad_cmd:gamepad_cmd", "Drive the gimbal with a gamepad (Linux evdev): left stick pans and tilts."),
     "frame": (
         "frame_cmd:frame_group",
         "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",  # noqa: E501
