@@ -6,12 +6,19 @@ port), so scripts can find it. Ctrl-C and SIGTERM stop every surface, release co
 exit 0.
 
 Surfaces are plug-ins: :data:`SURFACES` lists a :class:`SurfaceSpec` per kind (the HTTP one
-here; the bridges and the ROS 2 node add theirs with one line). A spec contributes its
-command-line options and a factory that returns a started-able :class:`SurfacePlugin`, or
-None when its options leave it off. Plug-ins start in list order after the core and stop in
-reverse order before it; they must never touch the gimbal except through core surfaces::
+here; the bridges and the ROS 2 node add theirs with one line in that list: the options
+are attached to the command when this module is imported, so appending later has no
+effect). A spec contributes its command-line options and a factory that returns a
+:class:`SurfacePlugin` (``start(core)`` / ``stop()``), or None when its options leave it
+off; ``check`` validates the options before the bus is opened. Keep the spec's module
+light (click only) and import heavy libraries inside ``make``. Plug-ins start in list order
+after the core and stop in reverse order before it (also on Ctrl-C/SIGTERM, and if one
+fails to start); they never touch the gimbal except through core surfaces::
 
-    SURFACES.append(SurfaceSpec("visca", [click.Option(["--visca"], metavar="HOST:PORT")], make_visca))
+    VISCA_SURFACE = SurfaceSpec(
+        "visca", [click.Option(["--visca"], metavar="HOST:PORT", help="...")], make_visca, check_visca
+    )
+    SURFACES: list[SurfaceSpec] = [HTTP_SURFACE, VISCA_SURFACE]
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import click
 
 from ._exit import CliError, UsageFailure
+from ._limits import ApiRange
 from ._session import run
 from ._settings import Settings, get_settings, global_options
 from .listen import is_loopback, parse_listen
@@ -134,6 +142,15 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
     return f
 
 
+def _core_range(lo: str, hi: str, unit: str) -> ApiRange:
+    def bounds() -> tuple[float, float]:
+        from ..core import core
+
+        return (float(getattr(core, lo)), float(getattr(core, hi)))
+
+    return ApiRange(bounds, unit=unit, source=f"djir.core.core:{lo},{hi}")
+
+
 @click.command("serve")
 @click.option(
     "--token",
@@ -143,7 +160,7 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
 )
 @click.option(
     "--lock-owner",
-    type=click.FloatRange(0.0, 3600.0),
+    type=_core_range("LOCK_OWNER_MIN_S", "LOCK_OWNER_MAX_S", "seconds"),
     default=0.0,
     show_default=True,
     metavar="SECONDS",
@@ -151,7 +168,7 @@ def _serve_options(f: Callable[..., Any]) -> Callable[..., Any]:
 )
 @click.option(
     "--poll-hz",
-    type=click.FloatRange(1.0, 100.0),
+    type=_core_range("POLL_MIN_HZ", "POLL_MAX_HZ", "Hz"),
     default=50.0,
     show_default=True,
     metavar="HZ",
