@@ -269,3 +269,30 @@ async def test_invert_pan_and_tilt(core: GimbalCore, realtime_emulator: Emulator
             if reply[4:8] == (4).to_bytes(4, "big"):
                 break
         assert reply == packet(0x0111, 4, "90 50 00 00 06 04 00 00 00 00 ff")
+
+
+async def test_a_flood_of_garbage_is_counted_and_the_server_keeps_answering(
+    bridge: ViscaBridge, udp_sink: UdpSink
+) -> None:
+    def flood() -> None:  # from a thread, as another host would: the loop keeps reading
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.bind(("127.0.0.1", 0))
+            for i in range(3000):
+                s.sendto(bytes((i * 7 + k) & 0xFF for k in range(i % 40)), bridge.address)
+
+    await asyncio.to_thread(flood)
+    # a controller retries an unanswered inquiry (the flood may have filled the queue)
+    t0 = time.monotonic()
+    while True:
+        udp_sink.packets.clear()
+        udp_sink.send(packet(0x0110, 1, "81 09 04 00 ff"), bridge.address)
+        await asyncio.sleep(0.2)
+        if any(d == packet(0x0111, 1, "90 50 02 ff") for _, d, _ in udp_sink.packets):
+            break
+        assert time.monotonic() - t0 < 5.0, bridge.stats
+    st = bridge.stats
+    # every datagram the kernel delivered is either a counted fault, a counted overflow,
+    # or (the few that happen to parse) answered; none is lost silently
+    handled = sum(st["faults"].values()) + st["queue_overflow"] + st["commands"] + st["inquiries"]
+    assert handled >= st["datagrams"] - 1 - 20, st  # allow the odd reply-type datagram
+    assert st["datagrams"] > 300  # what the kernel did not drop before the loop read it
