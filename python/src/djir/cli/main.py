@@ -65,7 +65,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
     ),
     "replay": ("motion_cmds:replay_cmd", "Replay a recording FILE (from `djir record`) with its timing."),
     "run": ("motion_cmds:run_cmd", "Run a keyframe sequence FILE (docs/motion.md); Ctrl-C stops and releases."),
-    "serve": ("serve_cmd:serve_cmd", "Serve the web dashboard and the REST + WebSocket API (djir[serve])."),
+    "serve": (
+        "serve_cmd:serve_cmd",
+        "Serve the web dashboard, the REST + WebSocket API and other surfaces on one gimbal.",
+    ),
     "selfie": ("mode_cmds:selfie_cmd", "Selfie: turn the camera towards the operator (0E/0E FE 02)."),
     "sim": ("sim_cmd:sim_cmd", "Run a virtual DJI RS gimbal in the foreground until Ctrl-C (or SIGTERM)."),
     "sniff": ("sniff_cmd:sniff_cmd", "Decode the live bus: every packet on 0x222/0x223 as it happens, until Ctrl-C."),
