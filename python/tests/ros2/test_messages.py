@@ -11,7 +11,17 @@ from hypothesis import strategies as st
 
 from djir.ros2 import frames
 from djir.ros2.dds import cyclonedds_config, domain_id
-from djir.ros2.msg import Empty, Header, JointState, String, Time, Vector3, Vector3Stamped, normalize_namespace, topic_name
+from djir.ros2.msg import (
+    Empty,
+    Header,
+    JointState,
+    String,
+    Time,
+    Vector3,
+    Vector3Stamped,
+    normalize_namespace,
+    topic_name,
+)
 
 
 def test_type_names_follow_the_ros2_rule() -> None:
@@ -120,7 +130,7 @@ def test_domain_id_from_argument_environment_or_zero(monkeypatch: pytest.MonkeyP
     with pytest.raises(ValueError, match="ROS_DOMAIN_ID='x'"):
         domain_id()
     for bad in (-1, 233, True, 1.5):
-        with pytest.raises(ValueError, match="outside 0..232"):
+        with pytest.raises(ValueError, match=r"outside 0\.\.232"):
             domain_id(bad)  # type: ignore[arg-type]
 
 

@@ -55,6 +55,9 @@ for _cmd in COMMANDS:
 cli.add_command(watch_cmd)
 cli.add_command(sim_cmd)
 cli.add_command(demo_cmd)
+from .ros2_cmd import ros2_group  # noqa: E402
+
+cli.add_command(ros2_group)
 
 
 def main() -> None:

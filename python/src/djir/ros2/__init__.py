@@ -11,7 +11,7 @@ of one DDS domain. Units and axes: :mod:`djir.ros2.frames`. Needs ``pip install 
 from __future__ import annotations
 
 try:
-    import cyclonedds  # noqa: F401
+    import cyclonedds
 except ImportError as exc:  # pragma: no cover - depends on the install
     raise ImportError(
         "djir.ros2 needs Eclipse Cyclone DDS's Python binding: pip install 'djir[ros2]' (or pip install cyclonedds)"

@@ -53,9 +53,7 @@ def domain_id(value: int | None = None) -> int:
     return value
 
 
-def cyclonedds_config(
-    interface: str | None = None, peers: Sequence[str] = (), *, multicast: bool | None = None
-) -> str:
+def cyclonedds_config(interface: str | None = None, peers: Sequence[str] = (), *, multicast: bool | None = None) -> str:
     """Cyclone DDS XML for one network interface and/or unicast discovery peers.
 
     ``interface``: a name (``lo``, ``eth0``) or an address. ``peers``: addresses (or
@@ -64,7 +62,8 @@ def cyclonedds_config(
     """
     general = ""
     if interface:
-        general += f"<Interfaces><NetworkInterface {'address' if _is_address(interface) else 'name'}={quoteattr(interface)}/></Interfaces>"
+        kind = "address" if _is_address(interface) else "name"
+        general += f"<Interfaces><NetworkInterface {kind}={quoteattr(interface)}/></Interfaces>"
     if multicast is None:
         multicast = not peers
     if not multicast:

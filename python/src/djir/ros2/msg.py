@@ -15,9 +15,17 @@ type-name rule from ROS 2's "Topic and Service name mapping to DDS" design artic
 # No ``from __future__ import annotations``: Cyclone DDS resolves the field annotations
 # at run time, in this module, and a string ``str`` is not found there.
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import float64, int32, sequence, uint8, uint32
+
+if TYPE_CHECKING:  # what the fields hold, for the type checker
+    StringSeq = list[str]
+    Float64Seq = list[float]
+else:  # what Cyclone DDS reads at run time: unbounded IDL sequences
+    StringSeq = sequence[str]
+    Float64Seq = sequence[float64]
 
 __all__ = [
     "Time",
@@ -42,7 +50,7 @@ class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
     @classmethod
     def from_seconds(cls, t: float) -> "Time":
         sec = int(t // 1)
-        return cls(sec=sec, nanosec=min(int(round((t - sec) * 1e9)), 999_999_999))
+        return cls(sec=sec, nanosec=min(round((t - sec) * 1e9), 999_999_999))
 
     def to_seconds(self) -> float:
         return self.sec + self.nanosec * 1e-9
@@ -62,10 +70,10 @@ class JointState(IdlStruct, typename="sensor_msgs::msg::dds_::JointState_"):
     ``float64[] velocity``, ``float64[] effort``."""
 
     header: Header = field(default_factory=Header)
-    name: sequence[str] = field(default_factory=list)
-    position: sequence[float64] = field(default_factory=list)
-    velocity: sequence[float64] = field(default_factory=list)
-    effort: sequence[float64] = field(default_factory=list)
+    name: StringSeq = field(default_factory=list)
+    position: Float64Seq = field(default_factory=list)
+    velocity: Float64Seq = field(default_factory=list)
+    effort: Float64Seq = field(default_factory=list)
 
 
 @dataclass

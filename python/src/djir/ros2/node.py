@@ -86,11 +86,15 @@ class Ros2Node:
         move_time: float = 1.0,
         frame_id: str = "gimbal",
     ) -> None:
-        if isinstance(rate_hz, bool) or not isinstance(rate_hz, (int, float)) or not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ:
+        if (
+            isinstance(rate_hz, bool)
+            or not isinstance(rate_hz, (int, float))
+            or not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ
+        ):
             raise ValueError(f"rate_hz {rate_hz!r} is outside {MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
-        if not isinstance(status_hz, (int, float)) or not 0.1 <= status_hz <= 10:
+        if not _number(status_hz) or not 0.1 <= status_hz <= 10:
             raise ValueError(f"status_hz {status_hz!r} is outside 0.1..10 Hz")
-        if not isinstance(move_time, (int, float)) or not 0.0 <= move_time <= 25.5:
+        if not _number(move_time) or not 0.0 <= move_time <= 25.5:
             raise ValueError(f"move_time {move_time!r} is outside 0..25.5 s")
         self.core = core
         self.namespace = normalize_namespace(namespace)
@@ -114,7 +118,8 @@ class Ros2Node:
         self._rate_task: asyncio.Task[None] | None = None
         self._dp: Any = None
         self._dom: Any = None
-        self._readers: list[DataReader] = []  # type: ignore[type-arg]
+        self._readers: list[DataReader[Any]] = []
+        self._writers: dict[str, DataWriter[Any]] = {}
 
     # -- life cycle -------------------------------------------------------------------------------
 
@@ -145,10 +150,10 @@ class Ros2Node:
         if surface is not None:
             await surface.close()
         self._dp = self._dom = None
-        self._writers: dict[str, DataWriter] = {}
+        self._writers = {}
 
     def _spawn(self, coro: Any) -> asyncio.Task[Any]:
-        task = asyncio.ensure_future(coro)
+        task: asyncio.Task[Any] = asyncio.ensure_future(coro)
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
         return task
@@ -157,7 +162,7 @@ class Ros2Node:
         self._dp, self._dom = dds.participant(self.domain, self.dds_config)
         q = dds.ROS_DEFAULT_QOS
 
-        def topic(name: str, kind: type) -> Topic:  # type: ignore[type-arg]
+        def topic(name: str, kind: type) -> Topic[Any]:
             return Topic(self._dp, topic_name(self.namespace, name), kind, qos=q)
 
         self._writers = {
@@ -172,15 +177,15 @@ class Ros2Node:
             "cmd/recenter": (Empty, self._on_recenter),
         }
         for name, (kind, handler) in handlers.items():
-            listener = Listener(on_data_available=self._threadsafe(name, kind, handler))
+            listener = Listener(on_data_available=self._threadsafe(name, kind, handler))  # type: ignore[no-untyped-call]
             self._readers.append(DataReader(self._dp, topic(name, kind), qos=q, listener=listener))
 
-    def _threadsafe(self, name: str, kind: type, handler: Callable[[Any], None]) -> Callable[[DataReader], None]:  # type: ignore[type-arg]
+    def _threadsafe(self, name: str, kind: type, handler: Callable[[Any], None]) -> Callable[[DataReader[Any]], None]:
         """A DDS listener (called on a DDS thread): take the samples, hand them to the loop."""
         loop = self._loop
         assert loop is not None
 
-        def on_data(reader: DataReader) -> None:  # type: ignore[type-arg]
+        def on_data(reader: DataReader[Any]) -> None:
             samples = reader.take(N=64)
             if samples:
                 with contextlib.suppress(RuntimeError):  # loop closed: we are shutting down
@@ -204,8 +209,13 @@ class Ros2Node:
         self.stats["rejected"][name] += 1
         if name not in self._logged:
             self._logged.add(name)
-            log.warning("%s%s/%s: rejected: %s (further rejections on this topic are only counted)",
-                        "", self.namespace.rstrip("/"), name, exc)
+            log.warning(
+                "%s%s/%s: rejected: %s (further rejections on this topic are only counted)",
+                "",
+                self.namespace.rstrip("/"),
+                name,
+                exc,
+            )
 
     # -- commands -----------------------------------------------------------------------------------
 
@@ -306,6 +316,10 @@ class Ros2Node:
             "rejected": dict(self.stats["rejected"]),
             "time": time.time(),
         }
+
+
+def _number(v: object) -> bool:
+    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
 
 
 def _wall_time(t: Any) -> float:

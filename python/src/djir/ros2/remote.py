@@ -69,11 +69,11 @@ class Remote:
         self._closed = False
         q = dds.ROS_DEFAULT_QOS
 
-        def reader(name: str, kind: type, fn: Any) -> DataReader:  # type: ignore[type-arg]
-            topic = Topic(self._dp, topic_name(self.namespace, name), kind, qos=q)
-            return DataReader(self._dp, topic, qos=q, listener=Listener(on_data_available=fn))
+        def reader(name: str, kind: type, fn: Any) -> DataReader[Any]:
+            topic: Topic[Any] = Topic(self._dp, topic_name(self.namespace, name), kind, qos=q)
+            return DataReader(self._dp, topic, qos=q, listener=Listener(on_data_available=fn))  # type: ignore[no-untyped-call]
 
-        def writer(name: str, kind: type) -> DataWriter:
+        def writer(name: str, kind: type) -> DataWriter[Any]:
             return DataWriter(self._dp, Topic(self._dp, topic_name(self.namespace, name), kind, qos=q), qos=q)
 
         self._w_angles = writer("cmd/angles", Vector3)
@@ -133,22 +133,22 @@ class Remote:
             self._state = RemoteState(**{**s.__dict__, **changes, "received": time.monotonic()})
             self._updated.notify_all()
 
-    def _on_joint(self, reader: DataReader) -> None:  # type: ignore[type-arg]
+    def _on_joint(self, reader: DataReader) -> None:
         for m in reader.take(N=32):
             if not isinstance(m, JointState):
                 continue
-            pos = dict(zip(m.name, m.position, strict=False))
+            pos = dict(zip(m.name, m.position))  # noqa: B905 (a short list is handled below)
             if all(k in pos for k in frames.JOINT_NAMES):
                 yaw, roll, pitch = frames.from_rep103(pos["roll"], pos["pitch"], pos["yaw"])
                 self._update(joint=Angles(yaw=yaw, roll=roll, pitch=pitch), stamp=m.header.stamp.to_seconds())
 
-    def _on_attitude(self, reader: DataReader) -> None:  # type: ignore[type-arg]
+    def _on_attitude(self, reader: DataReader) -> None:
         for m in reader.take(N=32):
             if isinstance(m, Vector3Stamped):
                 yaw, roll, pitch = frames.from_rep103(m.vector.x, m.vector.y, m.vector.z)
                 self._update(attitude=Angles(yaw=yaw, roll=roll, pitch=pitch))
 
-    def _on_status(self, reader: DataReader) -> None:  # type: ignore[type-arg]
+    def _on_status(self, reader: DataReader) -> None:
         for m in reader.take(N=32):
             if isinstance(m, String):
                 try:
@@ -170,10 +170,10 @@ class Remote:
         if all(v is None for v in vals.values()):
             raise ValueError("move_to needs at least one of yaw, pitch, roll")
         nan = math.nan
-        v = frames.to_rep103(
+        target = frames.to_rep103(
             nan if yaw is None else yaw, nan if roll is None else roll, nan if pitch is None else pitch
         )
-        self._write(self._w_angles, Vector3(x=v.x, y=v.y, z=v.z))
+        self._write(self._w_angles, Vector3(x=target.x, y=target.y, z=target.z))
 
     def speed(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0) -> None:
         """One rate command in deg/s. It lapses 250 ms later unless refreshed (the node's deadman)."""
@@ -207,7 +207,7 @@ class Remote:
     def shutter(self) -> None:
         self.camera("shutter")
 
-    def _write(self, w: DataWriter, msg: Any) -> None:
+    def _write(self, w: DataWriter[Any], msg: Any) -> None:
         if self._closed:
             raise RuntimeError(f"Remote {self.namespace} is closed")
         w.write(msg)
@@ -242,9 +242,7 @@ class _SpeedStream:
             self._remote.speed(*self._target)
 
 
-def discover(
-    domain: int | None = None, *, timeout: float = 2.0, dds_config: str | None = None
-) -> list[str]:
+def discover(domain: int | None = None, *, timeout: float = 2.0, dds_config: str | None = None) -> list[str]:
     """The namespaces of the djir (or any) gimbal nodes on the domain: every namespace that
     publishes ``joint_states`` as sensor_msgs/JointState and ``status``, found through DDS's
     built-in discovery topics (what ``ros2 topic list`` reads), within ``timeout`` s."""
@@ -257,9 +255,9 @@ def discover(
         for p in reader.take(N=256):
             name, kind = getattr(p, "topic_name", ""), getattr(p, "type_name", "")
             if name.endswith("/joint_states") and kind == JointState.__idl_typename__.replace(".", "::"):
-                joints.add(name[2:-len("/joint_states")] or "/")
+                joints.add(name[2 : -len("/joint_states")] or "/")
             elif name.endswith("/status") and kind == String.__idl_typename__.replace(".", "::"):
-                statuses.add(name[2:-len("/status")] or "/")
+                statuses.add(name[2 : -len("/status")] or "/")
         if time.monotonic() >= deadline:
             break
         time.sleep(0.05)
