@@ -13,7 +13,7 @@ all: test
 $(STAMP): python/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e 'python[test]'
+	$(PY) -m pip install --quiet -e 'python[test,ros2]'
 	touch $(STAMP)
 
 setup: $(STAMP)

@@ -9,7 +9,9 @@ opens no bus: it lists the gimbal namespaces found on the domain.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
+import signal
 import sys
 import time
 from typing import TYPE_CHECKING, Any
@@ -126,17 +128,24 @@ def ros2_group(
     async def body(g: Gimbal) -> None:
         from ..core import GimbalCore
 
-        async with (
-            GimbalCore(g) as core,
-            ros2.Ros2Node(
-                core, ns, domain=did, dds_config=config, rate_hz=rate, move_time=move_time, frame_id=frame_id
-            ),
-        ):
-            print(f"djir ros2: {ns} on DDS domain {did}", flush=True)
-            if duration is None:
-                await asyncio.Event().wait()
-            else:
-                await asyncio.sleep(duration)
+        # A service: Ctrl-C and SIGTERM (systemd, docker stop) end it normally, after the
+        # node and the core have released control; exit 0.
+        stop = asyncio.Event()
+        loop = asyncio.get_running_loop()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            loop.add_signal_handler(sig, stop.set)
+        try:
+            node = ros2.Ros2Node
+            async with (
+                GimbalCore(g) as core,
+                node(core, ns, domain=did, dds_config=config, rate_hz=rate, move_time=move_time, frame_id=frame_id),
+            ):
+                print(f"djir ros2: {ns} on DDS domain {did}", flush=True)
+                with contextlib.suppress(asyncio.TimeoutError):
+                    await asyncio.wait_for(stop.wait(), duration)
+        finally:
+            for sig in (signal.SIGINT, signal.SIGTERM):
+                loop.remove_signal_handler(sig)
 
     run(settings, body)
 

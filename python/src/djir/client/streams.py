@@ -139,6 +139,23 @@ class _Stream:
     def _tick(self) -> None:
         raise NotImplementedError
 
+    def _send_now(self) -> None:
+        """Send the current command at once and start the next period from now (no burst,
+        no extra frame at the old deadline). Loop thread only; a no-op when not running."""
+        loop = self._loop
+        if self._handle is None or loop is None:
+            return
+        self._handle.cancel()
+        self._handle = None
+        try:
+            self._tick()
+        except Exception as exc:  # as in _on_timer: stop and keep the error
+            self._error = exc
+        if self._error is not None:
+            return
+        self._deadline = loop.time() + self.period
+        self._handle = loop.call_at(self._deadline, self._on_timer)
+
     def _stop_timer(self) -> None:
         handle, self._handle = self._handle, None
         if handle is not None:
@@ -164,6 +181,9 @@ class SpeedStream(_Stream):
 
     ``async with g.speed_stream(rate_hz=50) as s: s.set(yaw=20)``. ``set`` validates at once
     (±360 °/s) and takes effect at the next tick; it is safe to call from any thread.
+    ``set(..., now=True)``, from the event loop's thread only, sends the new target at once
+    and restarts the period from there: what a control surface wants, so that an operator's
+    new input reaches the gimbal without waiting up to a period.
     On exit: zero speed, then release of control, both acknowledged.
     """
 
@@ -173,10 +193,15 @@ class SpeedStream(_Stream):
         self._cmd = SpeedControl(0.0, 0.0, 0.0, take_control=True, ignore_focal_length=ignore_focal_length)
         self._last_ack: float | None = None
 
-    def set(self, yaw: float = 0.0, roll: float = 0.0, pitch: float = 0.0) -> None:
-        """New target speeds in degrees/s (axes not given are 0)."""
+    def set(self, yaw: float = 0.0, roll: float = 0.0, pitch: float = 0.0, *, now: bool = False) -> None:
+        """New target speeds in degrees/s (axes not given are 0); with ``now`` (loop thread
+        only) a changed target is sent at once instead of at the next tick."""
         self._check()
-        self._cmd = SpeedControl(yaw, roll, pitch, take_control=True, ignore_focal_length=self.ignore_focal_length)
+        cmd = SpeedControl(yaw, roll, pitch, take_control=True, ignore_focal_length=self.ignore_focal_length)
+        changed = cmd != self._cmd
+        self._cmd = cmd
+        if now and changed:
+            self._send_now()
 
     @property
     def target(self) -> tuple[float, float, float]:

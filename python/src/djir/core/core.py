@@ -674,7 +674,9 @@ class GimbalCore:
                 self._stream = None
                 raise
         else:
-            stream.set(yaw=yaw, roll=roll, pitch=pitch)
+            # A changed target goes on the wire at once (not at the next refresh): an
+            # operator's input reaches the gimbal within a frame time.
+            stream.set(yaw=yaw, roll=roll, pitch=pitch, now=True)
         self._control = "speed"
         self._dirty = True
         loop = asyncio.get_running_loop()

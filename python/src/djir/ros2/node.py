@@ -31,7 +31,6 @@ import contextlib
 import json
 import logging
 import math
-import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -280,7 +279,8 @@ class Ros2Node:
             self._publish_angles(t)
 
     def _publish_angles(self, t: Telemetry) -> None:
-        header = Header(stamp=Time.from_seconds(_wall_time(t)), frame_id=self.frame_id)
+        # The stamp is when the core learnt the joint angles (wall clock), as ROS expects.
+        header = Header(stamp=Time.from_seconds(t.joint_time or t.attitude_time or t.time), frame_id=self.frame_id)
         if t.joint is not None:
             js = JointState(
                 header=header,
@@ -302,19 +302,19 @@ class Ros2Node:
             await asyncio.sleep(period)
 
     def status(self) -> dict[str, Any]:
-        """What ``NS/status`` carries (JSON object)."""
-        t = self.core.snapshot()
-        owner = t.owner
+        """What ``NS/status`` carries (a JSON object): the core's connection, control mode,
+        limits, stiffness and owner, and this node's rejected-command counts."""
+        t = self.core.snapshot().as_dict()
         return {
             "namespace": self.namespace,
-            "connected": t.connected,
-            "error": t.error,
-            "mode": _plain(t.mode),
-            "limits": _plain(t.limits),
-            "stiffness": _plain(t.stiffness),
-            "owner": None if owner is None else _plain(owner),
+            "connected": t["connected"],
+            "error": t["error"],
+            "mode": t["mode"],
+            "limits": t["limits"],
+            "stiffness": t["stiffness"],
+            "owner": t["owner"],
             "rejected": dict(self.stats["rejected"]),
-            "time": time.time(),
+            "time": t["time"],
         }
 
 
@@ -322,22 +322,3 @@ def _number(v: object) -> bool:
     return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
 
 
-def _wall_time(t: Any) -> float:
-    stamp = getattr(t, "time", None)
-    return float(stamp) if isinstance(stamp, (int, float)) else time.time()
-
-
-def _plain(value: Any) -> Any:
-    """A JSON-able form of a dataclass / enum / mapping."""
-    if value is None or isinstance(value, (bool, int, float, str)):
-        return value
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if hasattr(value, "name") and hasattr(value, "value"):  # enum
-        return str(value.name).lower()
-    fields = getattr(value, "__dataclass_fields__", None)
-    if fields:
-        return {k: _plain(getattr(value, k)) for k in fields}
-    return str(value)

@@ -133,7 +133,7 @@ class Remote:
             self._state = RemoteState(**{**s.__dict__, **changes, "received": time.monotonic()})
             self._updated.notify_all()
 
-    def _on_joint(self, reader: DataReader) -> None:
+    def _on_joint(self, reader: DataReader[Any]) -> None:
         for m in reader.take(N=32):
             if not isinstance(m, JointState):
                 continue
@@ -142,13 +142,13 @@ class Remote:
                 yaw, roll, pitch = frames.from_rep103(pos["roll"], pos["pitch"], pos["yaw"])
                 self._update(joint=Angles(yaw=yaw, roll=roll, pitch=pitch), stamp=m.header.stamp.to_seconds())
 
-    def _on_attitude(self, reader: DataReader) -> None:
+    def _on_attitude(self, reader: DataReader[Any]) -> None:
         for m in reader.take(N=32):
             if isinstance(m, Vector3Stamped):
                 yaw, roll, pitch = frames.from_rep103(m.vector.x, m.vector.y, m.vector.z)
                 self._update(attitude=Angles(yaw=yaw, roll=roll, pitch=pitch))
 
-    def _on_status(self, reader: DataReader) -> None:
+    def _on_status(self, reader: DataReader[Any]) -> None:
         for m in reader.take(N=32):
             if isinstance(m, String):
                 try:
