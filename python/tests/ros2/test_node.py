@@ -159,7 +159,21 @@ async def test_bad_commands_are_counted_and_change_nothing(
     assert emu.state.motion == "idle" and not emu.state.speed_control and emu.state.photos == photos
     assert abs(emu.state.attitude.pitch) < 0.2
     await until(lambda: ((remote.state.status or {}).get("rejected") or {}).get("cmd/rate") == 2, what="in status")
-    del angles, rate, camera, dp
+
+
+async def test_a_writer_of_the_wrong_type_is_never_matched_and_is_counted(
+    core: GimbalCore, node: Ros2Node, remote: Remote, domain: int, dds_config: str
+) -> None:
+    dp, _dom = participant(domain, dds_config)
+    q = ROS_DEFAULT_QOS
+    wrong = DataWriter(dp, Topic(dp, topic_name(NS, "cmd/rate"), String, qos=q), qos=q)
+    await until(lambda: node.stats["incompatible"]["cmd/rate"] >= 1, what="incompatible writer counted")
+    wrong.write(String("fast please"))
+    await asyncio.sleep(0.2)
+    assert node.stats["received"]["cmd/rate"] == 0
+    assert not core.emulator.state.speed_control
+    await until(lambda: ((remote.state.status or {}).get("incompatible") or {}).get("cmd/rate", 0) >= 1, what="status")
+    del wrong, dp
 
 
 async def test_leaving_the_node_releases_control(core: GimbalCore, domain: int, dds_config: str) -> None:

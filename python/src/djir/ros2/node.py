@@ -21,7 +21,8 @@ topic                     type                             what
 Commands that are malformed (NaN or infinite rates, unknown camera actions) or out of range
 (the core refuses them, naming the field) change nothing; they are counted per topic in
 :attr:`Ros2Node.stats` and logged once per topic. DDS itself refuses a writer of another
-type on these topics (the types do not match, so nothing is delivered).
+type on these topics: the types do not match, so nothing is delivered; each such writer
+is counted under ``incompatible`` and logged once per topic.
 """
 
 from __future__ import annotations
@@ -63,6 +64,12 @@ log = logging.getLogger("djir.ros2")
 MIN_RATE_HZ = 1.0
 MAX_RATE_HZ = 50.0
 CMD_TOPICS = ("cmd/angles", "cmd/rate", "cmd/camera", "cmd/recenter")
+_CMD_TYPES = {
+    "cmd/angles": "geometry_msgs/msg/Vector3",
+    "cmd/rate": "geometry_msgs/msg/Vector3",
+    "cmd/camera": "std_msgs/msg/String",
+    "cmd/recenter": "std_msgs/msg/Empty",
+}
 
 
 class Ros2Node:
@@ -108,6 +115,8 @@ class Ros2Node:
             "published": {"joint_states": 0, "attitude": 0, "status": 0},
             "received": dict.fromkeys(CMD_TOPICS, 0),
             "rejected": dict.fromkeys(CMD_TOPICS, 0),
+            # Writers on a command topic whose type or QoS DDS found incompatible (never matched).
+            "incompatible": dict.fromkeys(CMD_TOPICS, 0),
         }
         self._logged: set[str] = set()
         self._surface: Surface | None = None
@@ -176,7 +185,10 @@ class Ros2Node:
             "cmd/recenter": (Empty, self._on_recenter),
         }
         for name, (kind, handler) in handlers.items():
-            listener = Listener(on_data_available=self._threadsafe(name, kind, handler))  # type: ignore[no-untyped-call]
+            listener = Listener(  # type: ignore[no-untyped-call]
+                on_data_available=self._threadsafe(name, kind, handler),
+                on_requested_incompatible_qos=self._incompatible(name),
+            )
             self._readers.append(DataReader(self._dp, topic(name, kind), qos=q, listener=listener))
 
     def _threadsafe(self, name: str, kind: type, handler: Callable[[Any], None]) -> Callable[[DataReader[Any]], None]:
@@ -191,6 +203,30 @@ class Ros2Node:
                     loop.call_soon_threadsafe(self._dispatch, name, kind, handler, samples)
 
         return on_data
+
+    def _incompatible(self, name: str) -> Callable[[Any, Any], None]:
+        """A DDS listener for a writer of another type (or incompatible QoS) on a command topic."""
+        loop = self._loop
+        assert loop is not None
+
+        def on_incompatible(_reader: Any, _status: Any) -> None:
+            with contextlib.suppress(RuntimeError):
+                loop.call_soon_threadsafe(self._count_incompatible, name)
+
+        return on_incompatible
+
+    def _count_incompatible(self, name: str) -> None:
+        self.stats["incompatible"][name] += 1
+        key = f"incompatible {name}"
+        if key not in self._logged:
+            self._logged.add(key)
+            log.warning(
+                "%s/%s: a writer of another type or incompatible QoS was found and not matched "
+                "(expected %s; further ones are only counted)",
+                self.namespace.rstrip("/"),
+                name,
+                _CMD_TYPES[name],
+            )
 
     def _dispatch(self, name: str, kind: type, handler: Callable[[Any], None], samples: list[Any]) -> None:
         if self._surface is None:
@@ -314,11 +350,10 @@ class Ros2Node:
             "stiffness": t["stiffness"],
             "owner": t["owner"],
             "rejected": dict(self.stats["rejected"]),
+            "incompatible": dict(self.stats["incompatible"]),
             "time": t["time"],
         }
 
 
 def _number(v: object) -> bool:
     return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
-
-
