@@ -49,7 +49,7 @@ def pct(values: list[float], p: float) -> float:
     if not values:
         return float("nan")
     s = sorted(values)
-    return s[min(len(s) - 1, int(round(p / 100 * (len(s) - 1))))]
+    return s[min(len(s) - 1, round(p / 100 * (len(s) - 1)))]
 
 
 def env(domain: int) -> dict[str, str]:
@@ -179,7 +179,10 @@ async def in_process(domain: int, commands: int, kills: int) -> dict[str, Any]:
         th.start()
         try:
             pub = subprocess.Popen(
-                [sys.executable, "-c", PUBLISHER, str(domain), str(commands)], env=env(domain), stdout=subprocess.PIPE, text=True
+                [sys.executable, "-c", PUBLISHER, str(domain), str(commands)],
+                env=env(domain),
+                stdout=subprocess.PIPE,
+                text=True,
             )
             assert pub.stdout is not None
             sent: list[tuple[int, float]] = []
@@ -244,7 +247,9 @@ def main() -> int:
         print(f"  {label:<46} {value:8.2f} {unit}{mark}")
 
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"ros2_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}, DDS domain {domain}")
+    print(
+        f"ros2_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}, DDS domain {domain}"
+    )
     print("two `djir ros2 --sim` nodes and a console, three processes:")
     line("discovery of both nodes", a["discovery_s"], 3.0, "s")
     for ns, r in a["rates"].items():
