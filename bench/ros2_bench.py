@@ -172,8 +172,6 @@ async def in_process(domain: int, commands: int, kills: int) -> dict[str, Any]:
                     if isinstance(p, Packet) and p.data[:2] == b"\x0e\x01":
                         yaw = int.from_bytes(p.data[2:4], "little", signed=True) / 10
                         first_seen.setdefault(yaw, now)
-                        if len(first_seen) > 1000:
-                            first_seen.clear()
 
         th = threading.Thread(target=watch, daemon=True)
         th.start()
@@ -192,18 +190,13 @@ async def in_process(domain: int, commands: int, kills: int) -> dict[str, Any]:
                 sent.append((int(i), float(t)))
             pub.wait(30)
             pub.stdout.close()
-            # Each value recurs every 50 commands: match a command with the first frame of its
-            # value after it was published (re-sent frames of an older command come earlier).
-            seen_log: list[tuple[float, float]] = []
+            # The 50 commands carry 50 distinct speeds: each one's latency is from its
+            # publication to the first CAN frame on the bus carrying that speed.
             await asyncio.sleep(0.1)
-            # Rebuild per-command first frames from a fresh record is not possible after
-            # clearing; the watcher keeps the first frame per value, so use the first
-            # 50 commands only (distinct values), the rest repeat values.
-            for i, t in sent[:50]:
+            for i, t in sent:
                 seen = first_seen.get(1.0 + i % 50)
                 if seen is not None and seen >= t:
                     lat.append((seen - t) * 1000)
-            del seen_log
             # Deadman after SIGKILL of a streaming console.
             stops: list[float] = []
             for _ in range(kills):

@@ -107,7 +107,7 @@ def test_console_discovers_reads_and_moves_two_nodes(
             r.close()
     # The documented console example drives both nodes.
     out = subprocess.run(
-        [sys.executable, str(ROOT / "examples/ros2_console.py")],
+        [sys.executable, str(ROOT / "examples/ros2/console.py")],
         env=dds_env,
         capture_output=True,
         text=True,
