@@ -183,10 +183,11 @@ def list_cmd(
             None if s.attitude is None else {"yaw": s.attitude.yaw, "roll": s.attitude.roll, "pitch": s.attitude.pitch}
         )
         owner = (s.status or {}).get("owner")
+        owner_text = f"{owner.get('name')} ({owner.get('kind')})" if isinstance(owner, dict) else "-"
         if as_json:
             print(json.dumps({"namespace": ns, "attitude": att, "status": s.status}), flush=True)
         else:
             a = "-" if att is None else f"yaw {att['yaw']:7.1f}°  roll {att['roll']:6.1f}°  pitch {att['pitch']:6.1f}°"
-            print(f"{ns:20s} {a}  owner {owner if owner else '-'}", flush=True)
+            print(f"{ns:20s} {a}  owner {owner_text}", flush=True)
     if not found and not as_json:
         print(f"no gimbals found on DDS domain {did} within {wait:g} s", file=sys.stderr)
