@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from ._exit import usage_error
+from ._limits import ApiRange, cli_range
 from ._session import run
 from ._settings import get_settings, global_options
 
@@ -42,9 +43,35 @@ def _dds_config(interface: str | None, peers: tuple[str, ...]) -> str | None:
     return str(_ros2().cyclonedds_config(interface, list(peers)))
 
 
+def _bounds(module: str, lo: str, hi: str) -> Any:
+    """Bounds read from ``djir.ros2`` when first needed (``djir --help`` imports no DDS)."""
+
+    def load() -> tuple[float, float]:
+        import importlib
+
+        mod = importlib.import_module(module)
+        return (getattr(mod, lo), getattr(mod, hi))
+
+    return load
+
+
+DOMAIN = ApiRange(
+    _bounds("djir.ros2.dds", "MIN_DOMAIN_ID", "MAX_DOMAIN_ID"),
+    source="djir.ros2.dds:MIN_DOMAIN_ID,MAX_DOMAIN_ID",
+    integer=True,
+)
+RATE = ApiRange(
+    _bounds("djir.ros2.node", "MIN_RATE_HZ", "MAX_RATE_HZ"), unit="Hz", source="djir.ros2.node:MIN_RATE_HZ,MAX_RATE_HZ"
+)
+MOVE_TIME = ApiRange(
+    _bounds("djir.ros2.node", "MIN_MOVE_TIME_S", "MAX_MOVE_TIME_S"),
+    unit="s",
+    source="djir.ros2.node:MIN_MOVE_TIME_S,MAX_MOVE_TIME_S",
+)
+
 _dds_options = [
     click.option(
-        "--domain", type=int, default=None, metavar="N", help="DDS domain 0..232 [default: ROS_DOMAIN_ID, else 0]."
+        "--domain", type=DOMAIN, default=None, metavar="N", help="DDS domain 0..232 [default: ROS_DOMAIN_ID, else 0]."
     ),
     click.option(
         "--dds-interface",
@@ -72,18 +99,23 @@ def dds_options(f: Any) -> Any:
     "--namespace", "-n", default="/", show_default=True, metavar="/NS", help="ROS 2 namespace of this gimbal's topics."
 )
 @click.option(
-    "--rate", type=float, default=50.0, show_default=True, metavar="HZ", help="joint_states and attitude rate (1..50)."
+    "--rate", type=RATE, default=50.0, show_default=True, metavar="HZ", help="joint_states and attitude rate."
 )
 @click.option(
     "--move-time",
-    type=float,
+    type=MOVE_TIME,
     default=1.0,
     show_default=True,
     metavar="SECONDS",
-    help="Duration of a cmd/angles move (0..25.5).",
+    help="Duration of a cmd/angles move.",
 )
 @click.option("--frame-id", default="gimbal", show_default=True, help="header.frame_id of published messages.")
-@click.option("--duration", type=click.FloatRange(0.0, min_open=True), metavar="SECONDS", help="Stop after this long.")
+@click.option(
+    "--duration",
+    type=cli_range(0.0, 1e9, "s", why="how long to run", min_open=True),
+    metavar="SECONDS",
+    help="Stop after this long.",
+)
 @dds_options
 @global_options(subcommand=True)
 @click.pass_context
@@ -114,14 +146,6 @@ def ros2_group(
         did = ros2.domain_id(domain)
     except ValueError as exc:
         raise usage_error(f"invalid value for --namespace/--domain: {exc}") from None
-    from ..ros2.node import MAX_RATE_HZ, MIN_RATE_HZ
-
-    if not MIN_RATE_HZ <= rate <= MAX_RATE_HZ:
-        raise usage_error(
-            f"invalid value for --rate: {rate:g} is out of range (allowed: {MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz)"
-        )
-    if not 0.0 <= move_time <= 25.5:
-        raise usage_error(f"invalid value for --move-time: {move_time:g} is out of range (allowed: 0..25.5 s)")
     config = _dds_config(dds_interface, dds_peers)
     settings = get_settings()
 
@@ -154,7 +178,7 @@ def ros2_group(
 @click.option(
     "--timeout",
     "wait",
-    type=click.FloatRange(0.1, 60),
+    type=cli_range(0.1, 60.0, "s", why="how long to listen for gimbals"),
     default=2.0,
     show_default=True,
     metavar="SECONDS",

@@ -23,9 +23,10 @@ from cyclonedds.domain import Domain, DomainParticipant
 from cyclonedds.qos import Policy
 from cyclonedds.util import duration
 
-__all__ = ["ROS_DEFAULT_QOS", "cyclonedds_config", "domain_id", "participant", "MAX_DOMAIN_ID"]
+__all__ = ["ROS_DEFAULT_QOS", "cyclonedds_config", "domain_id", "participant", "MIN_DOMAIN_ID", "MAX_DOMAIN_ID"]
 
-#: The highest domain ID ROS 2 allows on Linux (port arithmetic; ROS 2 docs "The ROS_DOMAIN_ID").
+#: The domain IDs ROS 2 allows on Linux (port arithmetic; ROS 2 docs "The ROS_DOMAIN_ID").
+MIN_DOMAIN_ID = 0
 MAX_DOMAIN_ID = 232
 
 #: rmw_qos_profile_default: reliable (100 ms max blocking), keep last 10, volatile; data in
@@ -48,8 +49,8 @@ def domain_id(value: int | None = None) -> int:
             value = int(env)
         except ValueError:
             raise ValueError(f"ROS_DOMAIN_ID={env!r} is not an integer 0..{MAX_DOMAIN_ID}") from None
-    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= MAX_DOMAIN_ID:
-        raise ValueError(f"DDS domain {value!r} is outside 0..{MAX_DOMAIN_ID}")
+    if isinstance(value, bool) or not isinstance(value, int) or not MIN_DOMAIN_ID <= value <= MAX_DOMAIN_ID:
+        raise ValueError(f"DDS domain {value!r} is outside {MIN_DOMAIN_ID}..{MAX_DOMAIN_ID}")
     return value
 
 

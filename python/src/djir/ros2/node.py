@@ -57,12 +57,16 @@ from .msg import (
 if TYPE_CHECKING:
     from ..core import GimbalCore, Surface, Telemetry
 
-__all__ = ["Ros2Node", "MIN_RATE_HZ", "MAX_RATE_HZ"]
+__all__ = ["Ros2Node", "MIN_RATE_HZ", "MAX_RATE_HZ", "MIN_MOVE_TIME_S", "MAX_MOVE_TIME_S"]
 
 log = logging.getLogger("djir.ros2")
 
+#: Rates of joint_states and attitude.
 MIN_RATE_HZ = 1.0
 MAX_RATE_HZ = 50.0
+#: Duration of a cmd/angles move (0E/00 time_for_action: 0..25.5 s).
+MIN_MOVE_TIME_S = 0.0
+MAX_MOVE_TIME_S = 25.5
 CMD_TOPICS = ("cmd/angles", "cmd/rate", "cmd/camera", "cmd/recenter")
 _CMD_TYPES = {
     "cmd/angles": "geometry_msgs/msg/Vector3",
@@ -100,8 +104,8 @@ class Ros2Node:
             raise ValueError(f"rate_hz {rate_hz!r} is outside {MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
         if not _number(status_hz) or not 0.1 <= status_hz <= 10:
             raise ValueError(f"status_hz {status_hz!r} is outside 0.1..10 Hz")
-        if not _number(move_time) or not 0.0 <= move_time <= 25.5:
-            raise ValueError(f"move_time {move_time!r} is outside 0..25.5 s")
+        if not _number(move_time) or not MIN_MOVE_TIME_S <= move_time <= MAX_MOVE_TIME_S:
+            raise ValueError(f"move_time {move_time!r} is outside {MIN_MOVE_TIME_S:g}..{MAX_MOVE_TIME_S:g} s")
         self.core = core
         self.namespace = normalize_namespace(namespace)
         self.domain = dds.domain_id(domain)
