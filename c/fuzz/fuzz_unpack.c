@@ -5,18 +5,27 @@
  */
 #include <string.h>
 
+#include "../tests/msg_pack.c"
 #include "djir.h"
 #include "fuzz_invariant.h"
-#include "../tests/msg_pack.c"
 
 static void check_borrowed(const djir_message_t *m, const uint8_t *p, size_t len)
 {
     const uint8_t *b = NULL;
     size_t n = 0;
     switch (m->type) {
-    case DJIR_MSG_GET_USER_PARAMS: b = m->u.get_user_params.ids; n = m->u.get_user_params.count; break;
-    case DJIR_MSG_SET_USER_PARAMS: b = m->u.set_user_params.params; n = m->u.set_user_params.len; break;
-    case DJIR_MSG_USER_PARAMS_REPLY: b = m->u.user_params_reply.params; n = m->u.user_params_reply.len; break;
+    case DJIR_MSG_GET_USER_PARAMS:
+        b = m->u.get_user_params.ids;
+        n = m->u.get_user_params.count;
+        break;
+    case DJIR_MSG_SET_USER_PARAMS:
+        b = m->u.set_user_params.params;
+        n = m->u.set_user_params.len;
+        break;
+    case DJIR_MSG_USER_PARAMS_REPLY:
+        b = m->u.user_params_reply.params;
+        n = m->u.user_params_reply.len;
+        break;
     default: return;
     }
     /* U2: borrowed pointers stay inside the payload */
@@ -35,10 +44,15 @@ static void check_borrowed(const djir_message_t *m, const uint8_t *p, size_t len
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static const uint8_t ids[][2] = {
+        /* <codegen:ids> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+        /* clang-format off */
         {0x0E, 0x00}, {0x0E, 0x01}, {0x0E, 0x02}, {0x0E, 0x03}, {0x0E, 0x04}, {0x0E, 0x05}, {0x0E, 0x06},
         {0x0E, 0x07}, {0x0E, 0x08}, {0x0E, 0x09}, {0x0E, 0x0A}, {0x0E, 0x0B}, {0x0E, 0x0C}, {0x0E, 0x0D},
         {0x0E, 0x0E}, {0x0E, 0x0F}, {0x0E, 0x10}, {0x0E, 0x11}, {0x0E, 0x12}, {0x0D, 0x00}, {0x0D, 0x01},
-        {0x0E, 0x13}, {0x01, 0x00}};
+        /* clang-format on */
+        /* </codegen:ids> */
+        {0x0E, 0x13},
+        {0x01, 0x00}}; /* not in the registry */
     djir_message_t m;
     djir_message_t m2;
     uint8_t out[1100];

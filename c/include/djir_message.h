@@ -47,6 +47,8 @@ djir_layout_t djir_reply_layout(const uint8_t *data, size_t len);
 
 /** Which member of djir_message_t.u is valid. */
 typedef enum djir_msg_type {
+    /* <codegen:msg_type> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+    /* clang-format off */
     DJIR_MSG_NONE = 0,
     /* commands and pushes */
     DJIR_MSG_POSITION_CONTROL,
@@ -79,11 +81,15 @@ typedef enum djir_msg_type {
     DJIR_MSG_USER_PARAMS_REPLY,
     DJIR_MSG_FOCUS_REPLY,
     DJIR_MSG_CAMERA_STATUS_REPLY
+    /* clang-format on */
+    /* </codegen:msg_type> */
 } djir_msg_type_t;
 
 typedef struct djir_message {
     djir_msg_type_t type;
     union {
+        /* <codegen:msg_union> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+        /* clang-format off */
         djir_position_control_t position_control;
         djir_speed_control_t speed_control;
         djir_get_angles_t get_angles;
@@ -113,6 +119,8 @@ typedef struct djir_message {
         djir_user_params_reply_t user_params_reply;
         djir_focus_reply_t focus_reply;
         djir_camera_status_reply_t camera_status_reply;
+        /* clang-format on */
+        /* </codegen:msg_union> */
     } u;
 } djir_message_t;
 
@@ -127,14 +135,14 @@ typedef enum djir_decode_status {
 
 typedef struct djir_decoded {
     djir_decode_status_t status;
-    int has_cmd;                        /**< cmd_set/cmd_id known */
+    int has_cmd; /**< cmd_set/cmd_id known */
     uint8_t cmd_set;
     uint8_t cmd_id;
     const djir_registry_entry_t *entry; /**< NULL when unknown */
     djir_layout_t layout;               /**< replies only */
     const uint8_t *payload;             /**< command payload / reply body (borrowed) */
     size_t payload_len;
-    djir_message_t msg;                 /**< valid when status is DJIR_DECODE_OK */
+    djir_message_t msg; /**< valid when status is DJIR_DECODE_OK */
 } djir_decoded_t;
 
 /** A reply's pairing: the command (CmdSet, CmdID) sent with its SEQ, if known. */

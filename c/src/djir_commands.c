@@ -13,11 +13,11 @@ static int range_error(const char **bad_field, const char *name)
     return DJIR_E_RANGE;
 }
 
-#define CHECK(cond, name)                                                                                      \
-    do {                                                                                                       \
-        if (!(cond)) {                                                                                         \
-            return range_error(bad_field, (name));                                                             \
-        }                                                                                                      \
+#define CHECK(cond, name)                                                                                              \
+    do {                                                                                                               \
+        if (!(cond)) {                                                                                                 \
+            return range_error(bad_field, (name));                                                                     \
+        }                                                                                                              \
     } while (0)
 
 /* Arguments and room; the caller's fields are validated before this is evaluated. */
@@ -29,26 +29,26 @@ static int room(const void *m, const uint8_t *out, size_t cap, size_t need)
     return cap < need ? DJIR_E_NOSPACE : DJIR_OK;
 }
 
-#define ROOM(need)                                                                                             \
-    do {                                                                                                       \
-        int room_rc_ = room(m, out, cap, (need));                                                              \
-        if (room_rc_ != DJIR_OK) {                                                                             \
-            return room_rc_;                                                                                   \
-        }                                                                                                      \
+#define ROOM(need)                                                                                                     \
+    do {                                                                                                               \
+        int room_rc_ = room(m, out, cap, (need));                                                                      \
+        if (room_rc_ != DJIR_OK) {                                                                                     \
+            return room_rc_;                                                                                           \
+        }                                                                                                              \
     } while (0)
 
-#define ARGS()                                                                                                 \
-    do {                                                                                                       \
-        if (m == NULL || out == NULL) {                                                                        \
-            return DJIR_E_ARG;                                                                                 \
-        }                                                                                                      \
+#define ARGS()                                                                                                         \
+    do {                                                                                                               \
+        if (m == NULL || out == NULL) {                                                                                \
+            return DJIR_E_ARG;                                                                                         \
+        }                                                                                                              \
     } while (0)
 
-#define UNPACK_ARGS()                                                                                          \
-    do {                                                                                                       \
-        if ((p == NULL && len > 0u) || out == NULL) {                                                          \
-            return DJIR_E_ARG;                                                                                 \
-        }                                                                                                      \
+#define UNPACK_ARGS()                                                                                                  \
+    do {                                                                                                               \
+        if ((p == NULL && len > 0u) || out == NULL) {                                                                  \
+            return DJIR_E_ARG;                                                                                         \
+        }                                                                                                              \
     } while (0)
 
 static void put16(uint8_t *p, int32_t v)
@@ -163,106 +163,135 @@ double djir_tenths_to_deg(int32_t tenths)
     return (double)tenths / 10.0;
 }
 
-/* --- 0E/00 position control ------------------------------------------------------------- */
+/* --- plain messages (pack/unpack generated from the declaration) ------------------- */
+/* <codegen:codecs> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+/* clang-format off */
+static int angle_query_ok(unsigned v)
+{
+    return v <= 2u;
+}
 
+static int push_action_ok(unsigned v)
+{
+    return v <= 2u;
+}
+
+static int orientation_ok(unsigned v)
+{
+    return v <= 5u || v == 0xFFu;
+}
+
+static int follow_mode_ok(unsigned v)
+{
+    return v == 0u || (v >= 2u && v <= 3u) || v == 0xFEu;
+}
+
+static int mode_action_ok(unsigned v)
+{
+    return v <= 2u;
+}
+
+static int auto_tune_type_ok(unsigned v)
+{
+    return v <= 1u;
+}
+
+static int track_action_ok(unsigned v)
+{
+    return v == 3u;
+}
+
+static int focus_calibration_ok(unsigned v)
+{
+    return v <= 2u || (v >= 4u && v <= 6u);
+}
+
+static int camera_command_ok(unsigned v)
+{
+    return (v >= 1u && v <= 5u) || v == 0x0Bu;
+}
+
+static int camera_status_query_ok(unsigned v)
+{
+    return v == 1u;
+}
+
+/* position_control */
 int djir_position_control_pack(const djir_position_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
-    CHECK(in_range(m->yaw, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT), "yaw");
-    CHECK(in_range(m->roll, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT), "roll");
-    CHECK(in_range(m->pitch, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT), "pitch");
+    CHECK(in_range(m->yaw, -1800, 1800), "yaw");
+    CHECK(in_range(m->roll, -1800, 1800), "roll");
+    CHECK(in_range(m->pitch, -1800, 1800), "pitch");
     ROOM(DJIR_POSITION_CONTROL_LEN);
     put16(out, m->yaw);
     put16(out + 2, m->roll);
     put16(out + 4, m->pitch);
-    out[6] = (uint8_t)((m->absolute ? 1u : 0u) | (m->ignore_yaw ? 2u : 0u) | (m->ignore_roll ? 4u : 0u) |
-                       (m->ignore_pitch ? 8u : 0u));
+    out[6] = (uint8_t)((m->absolute ? 1u : 0u) | (m->ignore_yaw ? 2u : 0u) | (m->ignore_roll ? 4u : 0u) | (m->ignore_pitch ? 8u : 0u));
     out[7] = m->time_for_action;
     return (int)DJIR_POSITION_CONTROL_LEN;
 }
 
 int djir_position_control_unpack(const uint8_t *p, size_t len, djir_position_control_t *out)
 {
-    djir_position_control_t m;
     UNPACK_ARGS();
     if (len != DJIR_POSITION_CONTROL_LEN) {
         return DJIR_E_LENGTH;
     }
-    m.yaw = get_i16(p);
-    m.roll = get_i16(p + 2);
-    m.pitch = get_i16(p + 4);
-    if ((p[6] & 0xF0u) != 0u || !in_range(m.yaw, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT) ||
-        !in_range(m.roll, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT) ||
-        !in_range(m.pitch, -DJIR_POSITION_LIMIT, DJIR_POSITION_LIMIT)) {
+    if (!in_range(get_i16(p), -1800, 1800) || !in_range(get_i16(p + 2), -1800, 1800) || !in_range(get_i16(p + 4), -1800, 1800) || (p[6] & 0xF0u) != 0u) {
         return DJIR_E_VALUE;
     }
-    m.absolute = (p[6] & 1u) != 0u;
-    m.ignore_yaw = (p[6] & 2u) != 0u;
-    m.ignore_roll = (p[6] & 4u) != 0u;
-    m.ignore_pitch = (p[6] & 8u) != 0u;
-    m.time_for_action = p[7];
-    *out = m;
+    out->yaw = get_i16(p);
+    out->roll = get_i16(p + 2);
+    out->pitch = get_i16(p + 4);
+    out->absolute = (p[6] & 1u) != 0u;
+    out->ignore_yaw = (p[6] & 2u) != 0u;
+    out->ignore_roll = (p[6] & 4u) != 0u;
+    out->ignore_pitch = (p[6] & 8u) != 0u;
+    out->time_for_action = p[7];
     return DJIR_OK;
 }
 
-/* --- 0E/01 speed control ------------------------------------------------------------------ */
-
+/* speed_control */
 int djir_speed_control_pack(const djir_speed_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
-    CHECK(in_range(m->yaw_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT), "yaw_speed");
-    CHECK(in_range(m->roll_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT), "roll_speed");
-    CHECK(in_range(m->pitch_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT), "pitch_speed");
+    CHECK(in_range(m->yaw_speed, -3600, 3600), "yaw_speed");
+    CHECK(in_range(m->roll_speed, -3600, 3600), "roll_speed");
+    CHECK(in_range(m->pitch_speed, -3600, 3600), "pitch_speed");
     ROOM(DJIR_SPEED_CONTROL_LEN);
     put16(out, m->yaw_speed);
     put16(out + 2, m->roll_speed);
     put16(out + 4, m->pitch_speed);
-    out[6] = (uint8_t)((m->take_control ? 0x80u : 0u) | (m->ignore_focal_length ? 0x08u : 0u));
+    out[6] = (uint8_t)((m->take_control ? 0x80u : 0u) | (m->ignore_focal_length ? 8u : 0u));
     return (int)DJIR_SPEED_CONTROL_LEN;
 }
 
 int djir_speed_control_unpack(const uint8_t *p, size_t len, djir_speed_control_t *out)
 {
-    djir_speed_control_t m;
     UNPACK_ARGS();
     if (len != DJIR_SPEED_CONTROL_LEN) {
         return DJIR_E_LENGTH;
     }
-    m.yaw_speed = get_i16(p);
-    m.roll_speed = get_i16(p + 2);
-    m.pitch_speed = get_i16(p + 4);
-    if ((p[6] & 0x77u) != 0u || !in_range(m.yaw_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT) ||
-        !in_range(m.roll_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT) ||
-        !in_range(m.pitch_speed, -DJIR_SPEED_LIMIT, DJIR_SPEED_LIMIT)) {
+    if (!in_range(get_i16(p), -3600, 3600) || !in_range(get_i16(p + 2), -3600, 3600) || !in_range(get_i16(p + 4), -3600, 3600) || (p[6] & 0x77u) != 0u) {
         return DJIR_E_VALUE;
     }
-    m.take_control = (p[6] & 0x80u) != 0u;
-    m.ignore_focal_length = (p[6] & 0x08u) != 0u;
-    *out = m;
+    out->yaw_speed = get_i16(p);
+    out->roll_speed = get_i16(p + 2);
+    out->pitch_speed = get_i16(p + 4);
+    out->take_control = (p[6] & 0x80u) != 0u;
+    out->ignore_focal_length = (p[6] & 8u) != 0u;
     return DJIR_OK;
 }
 
-/* --- one-byte commands --------------------------------------------------------------------- */
-
-static int pack_byte(uint8_t *out, size_t cap, uint8_t v)
-{
-    if (cap < 1u) {
-        return DJIR_E_NOSPACE;
-    }
-    out[0] = v;
-    return 1;
-}
-
-static int angle_query_ok(unsigned v)
-{
-    return v <= DJIR_ANGLE_QUERY_JOINT;
-}
-
+/* get_angles */
 int djir_get_angles_pack(const djir_get_angles_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
     CHECK(angle_query_ok(m->query), "query");
-    return pack_byte(out, cap, m->query);
+    ROOM(DJIR_GET_ANGLES_LEN);
+    out[0] = m->query;
+    return (int)DJIR_GET_ANGLES_LEN;
 }
 
 int djir_get_angles_unpack(const uint8_t *p, size_t len, djir_get_angles_t *out)
@@ -278,6 +307,7 @@ int djir_get_angles_unpack(const uint8_t *p, size_t len, djir_get_angles_t *out)
     return DJIR_OK;
 }
 
+/* angles_reply */
 int djir_angles_reply_pack(const djir_angles_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
@@ -304,19 +334,18 @@ int djir_angles_reply_unpack(const uint8_t *p, size_t len, djir_angles_reply_t *
     return DJIR_OK;
 }
 
-/* --- 0E/03, 0E/04 angle limits ----------------------------------------------------------- */
-
+/* set_angle_limits */
 int djir_set_angle_limits_pack(const djir_set_angle_limits_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
-    CHECK(m->pitch_max <= 179u, "pitch_max");
-    CHECK(m->pitch_min <= 179u, "pitch_min");
-    CHECK(m->yaw_max <= 179u, "yaw_max");
-    CHECK(m->yaw_min <= 179u, "yaw_min");
-    CHECK(m->roll_max <= 179u, "roll_max");
-    CHECK(m->roll_min <= 179u, "roll_min");
+    CHECK(m->pitch_max <= 0xB3u, "pitch_max");
+    CHECK(m->pitch_min <= 0xB3u, "pitch_min");
+    CHECK(m->yaw_max <= 0xB3u, "yaw_max");
+    CHECK(m->yaw_min <= 0xB3u, "yaw_min");
+    CHECK(m->roll_max <= 0xB3u, "roll_max");
+    CHECK(m->roll_min <= 0xB3u, "roll_min");
     ROOM(DJIR_SET_ANGLE_LIMITS_LEN);
-    out[0] = m->apply ? 1u : 0u;
+    out[0] = (uint8_t)(m->apply ? 1u : 0u);
     out[1] = m->pitch_max;
     out[2] = m->pitch_min;
     out[3] = m->yaw_max;
@@ -328,20 +357,14 @@ int djir_set_angle_limits_pack(const djir_set_angle_limits_t *m, uint8_t *out, s
 
 int djir_set_angle_limits_unpack(const uint8_t *p, size_t len, djir_set_angle_limits_t *out)
 {
-    size_t i;
     UNPACK_ARGS();
     if (len != DJIR_SET_ANGLE_LIMITS_LEN) {
         return DJIR_E_LENGTH;
     }
-    if (p[0] > 1u) {
+    if ((p[0] & 0xFEu) != 0u || p[1] > 0xB3u || p[2] > 0xB3u || p[3] > 0xB3u || p[4] > 0xB3u || p[5] > 0xB3u || p[6] > 0xB3u) {
         return DJIR_E_VALUE;
     }
-    for (i = 1; i < 7u; i++) {
-        if (p[i] > 179u) {
-            return DJIR_E_VALUE;
-        }
-    }
-    out->apply = p[0] == 1u;
+    out->apply = (p[0] & 1u) != 0u;
     out->pitch_max = p[1];
     out->pitch_min = p[2];
     out->yaw_max = p[3];
@@ -351,38 +374,30 @@ int djir_set_angle_limits_unpack(const uint8_t *p, size_t len, djir_set_angle_li
     return DJIR_OK;
 }
 
-static int pack_flag(uint8_t *out, size_t cap, bool v)
-{
-    return pack_byte(out, cap, v ? 1u : 0u);
-}
-
-static int unpack_flag(const uint8_t *p, size_t len, bool *out)
-{
-    if (len != 1u) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] > 1u) {
-        return DJIR_E_VALUE;
-    }
-    *out = p[0] == 1u;
-    return DJIR_OK;
-}
-
+/* get_angle_limits */
 int djir_get_angle_limits_pack(const djir_get_angle_limits_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
-    ARGS();
-    return pack_flag(out, cap, m->query);
+    ROOM(DJIR_GET_ANGLE_LIMITS_LEN);
+    out[0] = (uint8_t)(m->query ? 1u : 0u);
+    return (int)DJIR_GET_ANGLE_LIMITS_LEN;
 }
 
 int djir_get_angle_limits_unpack(const uint8_t *p, size_t len, djir_get_angle_limits_t *out)
 {
     UNPACK_ARGS();
-    return unpack_flag(p, len, &out->query);
+    if (len != DJIR_GET_ANGLE_LIMITS_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if ((p[0] & 0xFEu) != 0u) {
+        return DJIR_E_VALUE;
+    }
+    out->query = (p[0] & 1u) != 0u;
+    return DJIR_OK;
 }
 
-int djir_angle_limits_reply_pack(const djir_angle_limits_reply_t *m, uint8_t *out, size_t cap,
-                                 const char **bad_field)
+/* angle_limits_reply */
+int djir_angle_limits_reply_pack(const djir_angle_limits_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
     ROOM(DJIR_ANGLE_LIMITS_REPLY_LEN);
@@ -412,17 +427,15 @@ int djir_angle_limits_reply_unpack(const uint8_t *p, size_t len, djir_angle_limi
     return DJIR_OK;
 }
 
-/* --- 0E/05, 0E/06 motor stiffness -------------------------------------------------------- */
-
-int djir_set_motor_stiffness_pack(const djir_set_motor_stiffness_t *m, uint8_t *out, size_t cap,
-                                  const char **bad_field)
+/* set_motor_stiffness */
+int djir_set_motor_stiffness_pack(const djir_set_motor_stiffness_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
-    CHECK(m->pitch <= 100u, "pitch");
-    CHECK(m->roll <= 100u, "roll");
-    CHECK(m->yaw <= 100u, "yaw");
+    CHECK(m->pitch <= 0x64u, "pitch");
+    CHECK(m->roll <= 0x64u, "roll");
+    CHECK(m->yaw <= 0x64u, "yaw");
     ROOM(DJIR_SET_MOTOR_STIFFNESS_LEN);
-    out[0] = m->apply ? 1u : 0u;
+    out[0] = (uint8_t)(m->apply ? 1u : 0u);
     out[1] = m->pitch;
     out[2] = m->roll;
     out[3] = m->yaw;
@@ -435,32 +448,40 @@ int djir_set_motor_stiffness_unpack(const uint8_t *p, size_t len, djir_set_motor
     if (len != DJIR_SET_MOTOR_STIFFNESS_LEN) {
         return DJIR_E_LENGTH;
     }
-    if (p[0] > 1u || p[1] > 100u || p[2] > 100u || p[3] > 100u) {
+    if ((p[0] & 0xFEu) != 0u || p[1] > 0x64u || p[2] > 0x64u || p[3] > 0x64u) {
         return DJIR_E_VALUE;
     }
-    out->apply = p[0] == 1u;
+    out->apply = (p[0] & 1u) != 0u;
     out->pitch = p[1];
     out->roll = p[2];
     out->yaw = p[3];
     return DJIR_OK;
 }
 
-int djir_get_motor_stiffness_pack(const djir_get_motor_stiffness_t *m, uint8_t *out, size_t cap,
-                                  const char **bad_field)
+/* get_motor_stiffness */
+int djir_get_motor_stiffness_pack(const djir_get_motor_stiffness_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
-    ARGS();
-    return pack_flag(out, cap, m->query);
+    ROOM(DJIR_GET_MOTOR_STIFFNESS_LEN);
+    out[0] = (uint8_t)(m->query ? 1u : 0u);
+    return (int)DJIR_GET_MOTOR_STIFFNESS_LEN;
 }
 
 int djir_get_motor_stiffness_unpack(const uint8_t *p, size_t len, djir_get_motor_stiffness_t *out)
 {
     UNPACK_ARGS();
-    return unpack_flag(p, len, &out->query);
+    if (len != DJIR_GET_MOTOR_STIFFNESS_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if ((p[0] & 0xFEu) != 0u) {
+        return DJIR_E_VALUE;
+    }
+    out->query = (p[0] & 1u) != 0u;
+    return DJIR_OK;
 }
 
-int djir_motor_stiffness_reply_pack(const djir_motor_stiffness_reply_t *m, uint8_t *out, size_t cap,
-                                    const char **bad_field)
+/* motor_stiffness_reply */
+int djir_motor_stiffness_reply_pack(const djir_motor_stiffness_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
     ROOM(DJIR_MOTOR_STIFFNESS_REPLY_LEN);
@@ -484,13 +505,14 @@ int djir_motor_stiffness_reply_unpack(const uint8_t *p, size_t len, djir_motor_s
     return DJIR_OK;
 }
 
-/* --- 0E/07, 0E/08 ---------------------------------------------------------------------------- */
-
+/* set_push */
 int djir_set_push_pack(const djir_set_push_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
-    CHECK(m->action <= DJIR_PUSH_ACTION_DISABLE, "action");
-    return pack_byte(out, cap, m->action);
+    CHECK(push_action_ok(m->action), "action");
+    ROOM(DJIR_SET_PUSH_LEN);
+    out[0] = m->action;
+    return (int)DJIR_SET_PUSH_LEN;
 }
 
 int djir_set_push_unpack(const uint8_t *p, size_t len, djir_set_push_t *out)
@@ -499,13 +521,14 @@ int djir_set_push_unpack(const uint8_t *p, size_t len, djir_set_push_t *out)
     if (len != DJIR_SET_PUSH_LEN) {
         return DJIR_E_LENGTH;
     }
-    if (p[0] > DJIR_PUSH_ACTION_DISABLE) {
+    if (!push_action_ok(p[0])) {
         return DJIR_E_VALUE;
     }
     out->action = p[0];
     return DJIR_OK;
 }
 
+/* parameter_push */
 int djir_parameter_push_pack(const djir_parameter_push_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     (void)bad_field;
@@ -556,7 +579,276 @@ int djir_parameter_push_unpack(const uint8_t *p, size_t len, djir_parameter_push
     return DJIR_OK;
 }
 
-/* --- 0E/09 module version ------------------------------------------------------------------- */
+/* module_version_reply */
+int djir_module_version_reply_pack(const djir_module_version_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    (void)bad_field;
+    ROOM(DJIR_MODULE_VERSION_REPLY_LEN);
+    out[0] = m->return_code;
+    put32(out + 1, m->device_id);
+    put32(out + 5, m->version);
+    return (int)DJIR_MODULE_VERSION_REPLY_LEN;
+}
+
+int djir_module_version_reply_unpack(const uint8_t *p, size_t len, djir_module_version_reply_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_MODULE_VERSION_REPLY_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    out->return_code = p[0];
+    out->device_id = get_u32(p + 1);
+    out->version = get_u32(p + 5);
+    return DJIR_OK;
+}
+
+/* joystick_control */
+int djir_joystick_control_pack(const djir_joystick_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(in_range(m->pitch_speed, -15000, 15000), "pitch_speed");
+    CHECK(in_range(m->roll_speed, -15000, 15000), "roll_speed");
+    CHECK(in_range(m->yaw_speed, -15000, 15000), "yaw_speed");
+    ROOM(DJIR_JOYSTICK_CONTROL_LEN);
+    out[0] = DJIR_CONTROLLER_JOYSTICK;
+    put16(out + 1, m->pitch_speed);
+    put16(out + 3, m->roll_speed);
+    put16(out + 5, m->yaw_speed);
+    return (int)DJIR_JOYSTICK_CONTROL_LEN;
+}
+
+/* dial_control */
+int djir_dial_control_pack(const djir_dial_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(in_range(m->dial_speed, -2048, 2048), "dial_speed");
+    ROOM(DJIR_DIAL_CONTROL_LEN);
+    out[0] = DJIR_CONTROLLER_DIAL;
+    put16(out + 1, m->dial_speed);
+    return (int)DJIR_DIAL_CONTROL_LEN;
+}
+
+/* set_operating_mode */
+int djir_set_operating_mode_pack(const djir_set_operating_mode_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(m->operating_mode == 0xFEu, "operating_mode");
+    CHECK(orientation_ok(m->orientation), "orientation");
+    ROOM(DJIR_SET_OPERATING_MODE_LEN);
+    out[0] = m->operating_mode;
+    out[1] = m->orientation;
+    return (int)DJIR_SET_OPERATING_MODE_LEN;
+}
+
+int djir_set_operating_mode_unpack(const uint8_t *p, size_t len, djir_set_operating_mode_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_SET_OPERATING_MODE_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if (p[0] != 0xFEu || !orientation_ok(p[1])) {
+        return DJIR_E_VALUE;
+    }
+    out->operating_mode = p[0];
+    out->orientation = p[1];
+    return DJIR_OK;
+}
+
+/* auto_tune */
+int djir_auto_tune_pack(const djir_auto_tune_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(auto_tune_type_ok(m->tune_type), "tune_type");
+    ROOM(DJIR_AUTO_TUNE_LEN);
+    out[0] = 0u;
+    out[1] = 1u;
+    out[2] = (uint8_t)((m->start ? 1u : 0u) | ((unsigned)m->tune_type << 1));
+    return (int)DJIR_AUTO_TUNE_LEN;
+}
+
+int djir_auto_tune_unpack(const uint8_t *p, size_t len, djir_auto_tune_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_AUTO_TUNE_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if (p[0] != 0u || p[1] != 1u || !auto_tune_type_ok((unsigned)(p[2] >> 1))) {
+        return DJIR_E_VALUE;
+    }
+    out->start = (p[2] & 1u) != 0u;
+    out->tune_type = (uint8_t)(p[2] >> 1);
+    return DJIR_OK;
+}
+
+/* auto_tune_status */
+int djir_auto_tune_status_pack(const djir_auto_tune_status_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(m->progress <= 0x64u, "progress");
+    ROOM(DJIR_AUTO_TUNE_STATUS_LEN);
+    out[0] = 0u;
+    out[1] = 6u;
+    out[2] = m->status;
+    out[3] = m->progress;
+    put32(out + 4, m->error_code);
+    return (int)DJIR_AUTO_TUNE_STATUS_LEN;
+}
+
+int djir_auto_tune_status_unpack(const uint8_t *p, size_t len, djir_auto_tune_status_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_AUTO_TUNE_STATUS_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if (p[0] != 0u || p[1] != 6u || p[3] > 0x64u) {
+        return DJIR_E_VALUE;
+    }
+    out->status = p[2];
+    out->progress = p[3];
+    out->error_code = get_u32(p + 4);
+    return DJIR_OK;
+}
+
+/* active_track */
+int djir_active_track_pack(const djir_active_track_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(track_action_ok(m->action), "action");
+    ROOM(DJIR_ACTIVE_TRACK_LEN);
+    out[0] = m->action;
+    return (int)DJIR_ACTIVE_TRACK_LEN;
+}
+
+int djir_active_track_unpack(const uint8_t *p, size_t len, djir_active_track_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_ACTIVE_TRACK_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if (!track_action_ok(p[0])) {
+        return DJIR_E_VALUE;
+    }
+    out->action = p[0];
+    return DJIR_OK;
+}
+
+/* focus_set_position */
+int djir_focus_set_position_pack(const djir_focus_set_position_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(m->position <= 0xFFFu, "position");
+    ROOM(DJIR_FOCUS_SET_POSITION_LEN);
+    out[0] = DJIR_FOCUS_SET_POSITION;
+    out[1] = 0u;
+    out[2] = 2u;
+    put16(out + 3, m->position);
+    return (int)DJIR_FOCUS_SET_POSITION_LEN;
+}
+
+/* focus_calibrate */
+int djir_focus_calibrate_pack(const djir_focus_calibrate_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(focus_calibration_ok(m->operation), "operation");
+    ROOM(DJIR_FOCUS_CALIBRATE_LEN);
+    out[0] = DJIR_FOCUS_CALIBRATE;
+    out[1] = 0u;
+    out[2] = m->operation;
+    return (int)DJIR_FOCUS_CALIBRATE_LEN;
+}
+
+/* focus_calibrate_reply */
+int djir_focus_calibrate_reply_pack(const djir_focus_calibrate_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    (void)bad_field;
+    ROOM(DJIR_FOCUS_CALIBRATE_REPLY_LEN);
+    out[0] = m->return_code;
+    out[1] = DJIR_FOCUS_CALIBRATE;
+    out[2] = m->motor_type;
+    out[3] = m->result;
+    return (int)DJIR_FOCUS_CALIBRATE_REPLY_LEN;
+}
+
+/* focus_position_reply */
+int djir_focus_position_reply_pack(const djir_focus_position_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    (void)bad_field;
+    ROOM(DJIR_FOCUS_POSITION_REPLY_LEN);
+    out[0] = m->return_code;
+    out[1] = DJIR_FOCUS_GET_POSITION;
+    out[2] = m->motor_type;
+    out[3] = m->calibration;
+    put32(out + 4, m->position);
+    return (int)DJIR_FOCUS_POSITION_REPLY_LEN;
+}
+
+/* get_camera_status */
+int djir_get_camera_status_pack(const djir_get_camera_status_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    ARGS();
+    CHECK(camera_status_query_ok(m->query), "query");
+    ROOM(DJIR_GET_CAMERA_STATUS_LEN);
+    out[0] = m->query;
+    return (int)DJIR_GET_CAMERA_STATUS_LEN;
+}
+
+int djir_get_camera_status_unpack(const uint8_t *p, size_t len, djir_get_camera_status_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_GET_CAMERA_STATUS_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    if (!camera_status_query_ok(p[0])) {
+        return DJIR_E_VALUE;
+    }
+    out->query = p[0];
+    return DJIR_OK;
+}
+
+/* camera_status_reply */
+int djir_camera_status_reply_pack(const djir_camera_status_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    (void)bad_field;
+    ROOM(DJIR_CAMERA_STATUS_REPLY_LEN);
+    out[0] = m->return_code;
+    out[1] = m->status;
+    return (int)DJIR_CAMERA_STATUS_REPLY_LEN;
+}
+
+int djir_camera_status_reply_unpack(const uint8_t *p, size_t len, djir_camera_status_reply_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_CAMERA_STATUS_REPLY_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    out->return_code = p[0];
+    out->status = p[1];
+    return DJIR_OK;
+}
+
+/* status_reply */
+int djir_status_reply_pack(const djir_status_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
+{
+    (void)bad_field;
+    ROOM(DJIR_STATUS_REPLY_LEN);
+    out[0] = m->return_code;
+    return (int)DJIR_STATUS_REPLY_LEN;
+}
+
+int djir_status_reply_unpack(const uint8_t *p, size_t len, djir_status_reply_t *out)
+{
+    UNPACK_ARGS();
+    if (len != DJIR_STATUS_REPLY_LEN) {
+        return DJIR_E_LENGTH;
+    }
+    out->return_code = p[0];
+    return DJIR_OK;
+}
+/* clang-format on */
+/* </codegen:codecs> */
+
+/* --- hand-written: 0E/09 optional version, 0E/0A and 0E/12 layouts, 0E/0B/0C TLV lists,
+ * 0E/0E cross-field rule, 0D/00 two lengths ---------------------------------------- */
 
 int djir_module_version_pack(const djir_module_version_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
@@ -580,55 +872,6 @@ int djir_module_version_unpack(const uint8_t *p, size_t len, djir_module_version
     out->has_version = len == 8u;
     out->version = len == 8u ? get_u32(p + 4) : 0u;
     return DJIR_OK;
-}
-
-int djir_module_version_reply_pack(const djir_module_version_reply_t *m, uint8_t *out, size_t cap,
-                                   const char **bad_field)
-{
-    (void)bad_field;
-    ROOM(DJIR_MODULE_VERSION_REPLY_LEN);
-    out[0] = m->return_code;
-    put32(out + 1, m->device_id);
-    put32(out + 5, m->version);
-    return (int)DJIR_MODULE_VERSION_REPLY_LEN;
-}
-
-int djir_module_version_reply_unpack(const uint8_t *p, size_t len, djir_module_version_reply_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_MODULE_VERSION_REPLY_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    out->return_code = p[0];
-    out->device_id = get_u32(p + 1);
-    out->version = get_u32(p + 5);
-    return DJIR_OK;
-}
-
-/* --- 0E/0A external control --------------------------------------------------------------- */
-
-int djir_joystick_control_pack(const djir_joystick_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(in_range(m->pitch_speed, -15000, 15000), "pitch_speed");
-    CHECK(in_range(m->roll_speed, -15000, 15000), "roll_speed");
-    CHECK(in_range(m->yaw_speed, -15000, 15000), "yaw_speed");
-    ROOM(DJIR_JOYSTICK_CONTROL_LEN);
-    out[0] = DJIR_CONTROLLER_JOYSTICK;
-    put16(out + 1, m->pitch_speed);
-    put16(out + 3, m->roll_speed);
-    put16(out + 5, m->yaw_speed);
-    return (int)DJIR_JOYSTICK_CONTROL_LEN;
-}
-
-int djir_dial_control_pack(const djir_dial_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(in_range(m->dial_speed, -2048, 2048), "dial_speed");
-    ROOM(DJIR_DIAL_CONTROL_LEN);
-    out[0] = DJIR_CONTROLLER_DIAL;
-    put16(out + 1, m->dial_speed);
-    return (int)DJIR_DIAL_CONTROL_LEN;
 }
 
 int djir_external_control_unpack(const uint8_t *p, size_t len, djir_external_control_t *out)
@@ -665,8 +908,6 @@ int djir_external_control_unpack(const uint8_t *p, size_t len, djir_external_con
     *out = m;
     return DJIR_OK;
 }
-
-/* --- TLV lists ------------------------------------------------------------------------------ */
 
 int djir_tlv_next(const uint8_t *tlvs, size_t len, size_t *offset, djir_user_param_t *out)
 {
@@ -860,52 +1101,13 @@ int djir_user_params_reply_unpack(const uint8_t *p, size_t len, djir_user_params
     return DJIR_OK;
 }
 
-/* --- 0E/0D, 0E/0E ------------------------------------------------------------------------ */
-
-static int orientation_ok(unsigned v)
-{
-    return v <= DJIR_ORIENTATION_TOGGLE || v == DJIR_ORIENTATION_DEFAULT;
-}
-
-int djir_set_operating_mode_pack(const djir_set_operating_mode_t *m, uint8_t *out, size_t cap,
-                                 const char **bad_field)
-{
-    ARGS();
-    CHECK(m->operating_mode == DJIR_MODE_UNCHANGED, "operating_mode");
-    CHECK(orientation_ok(m->orientation), "orientation");
-    ROOM(DJIR_SET_OPERATING_MODE_LEN);
-    out[0] = m->operating_mode;
-    out[1] = m->orientation;
-    return (int)DJIR_SET_OPERATING_MODE_LEN;
-}
-
-int djir_set_operating_mode_unpack(const uint8_t *p, size_t len, djir_set_operating_mode_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_SET_OPERATING_MODE_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] != DJIR_MODE_UNCHANGED || !orientation_ok(p[1])) {
-        return DJIR_E_VALUE;
-    }
-    out->operating_mode = p[0];
-    out->orientation = p[1];
-    return DJIR_OK;
-}
-
-static int follow_mode_ok(unsigned v)
-{
-    return v == DJIR_FOLLOW_MODE_LOCK || v == DJIR_FOLLOW_MODE_YAW_FOLLOW || v == DJIR_FOLLOW_MODE_SPORT ||
-           v == DJIR_FOLLOW_MODE_UNCHANGED;
-}
-
 /* 0 ok, else the name of the offending field */
 static const char *recenter_check(unsigned mode, unsigned action)
 {
     if (!follow_mode_ok(mode)) {
         return "mode";
     }
-    if (action > DJIR_MODE_ACTION_SELFIE) {
+    if (!mode_action_ok(action)) {
         return "action";
     }
     if ((mode == DJIR_FOLLOW_MODE_UNCHANGED) != (action != DJIR_MODE_ACTION_NONE)) {
@@ -943,114 +1145,6 @@ int djir_recenter_selfie_follow_unpack(const uint8_t *p, size_t len, djir_recent
     return DJIR_OK;
 }
 
-/* --- 0E/0F, 0E/10 ----------------------------------------------------------------------------- */
-
-int djir_auto_tune_pack(const djir_auto_tune_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(m->tune_type <= DJIR_AUTO_TUNE_TYPE_SINGLE_ATTITUDE, "tune_type");
-    ROOM(DJIR_AUTO_TUNE_LEN);
-    out[0] = 0x00;
-    out[1] = 0x01;
-    out[2] = (uint8_t)((m->start ? 1u : 0u) | ((unsigned)m->tune_type << 1));
-    return (int)DJIR_AUTO_TUNE_LEN;
-}
-
-int djir_auto_tune_unpack(const uint8_t *p, size_t len, djir_auto_tune_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_AUTO_TUNE_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] != 0x00u || p[1] != 0x01u || (p[2] >> 1) > DJIR_AUTO_TUNE_TYPE_SINGLE_ATTITUDE) {
-        return DJIR_E_VALUE;
-    }
-    out->start = (p[2] & 1u) != 0u;
-    out->tune_type = (uint8_t)(p[2] >> 1);
-    return DJIR_OK;
-}
-
-int djir_auto_tune_status_pack(const djir_auto_tune_status_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(m->progress <= 100u, "progress");
-    ROOM(DJIR_AUTO_TUNE_STATUS_LEN);
-    out[0] = 0x00;
-    out[1] = 0x06;
-    out[2] = m->status;
-    out[3] = m->progress;
-    put32(out + 4, m->error_code);
-    return (int)DJIR_AUTO_TUNE_STATUS_LEN;
-}
-
-int djir_auto_tune_status_unpack(const uint8_t *p, size_t len, djir_auto_tune_status_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_AUTO_TUNE_STATUS_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] != 0x00u || p[1] != 0x06u || p[3] > 100u) {
-        return DJIR_E_VALUE;
-    }
-    out->status = p[2];
-    out->progress = p[3];
-    out->error_code = get_u32(p + 4);
-    return DJIR_OK;
-}
-
-/* --- 0E/11 ------------------------------------------------------------------------------------ */
-
-int djir_active_track_pack(const djir_active_track_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(m->action == DJIR_TRACK_ACTION_TOGGLE, "action");
-    return pack_byte(out, cap, m->action);
-}
-
-int djir_active_track_unpack(const uint8_t *p, size_t len, djir_active_track_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_ACTIVE_TRACK_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] != DJIR_TRACK_ACTION_TOGGLE) {
-        return DJIR_E_VALUE;
-    }
-    out->action = p[0];
-    return DJIR_OK;
-}
-
-/* --- 0E/12 focus motor ------------------------------------------------------------------------ */
-
-static int focus_operation_ok(unsigned v)
-{
-    return v <= DJIR_FOCUS_CALIBRATION_MANUAL || (v >= DJIR_FOCUS_CALIBRATION_SET_MIN && v <= DJIR_FOCUS_CALIBRATION_STOP);
-}
-
-int djir_focus_set_position_pack(const djir_focus_set_position_t *m, uint8_t *out, size_t cap,
-                                 const char **bad_field)
-{
-    ARGS();
-    CHECK(m->position <= DJIR_FOCUS_MAX, "position");
-    ROOM(DJIR_FOCUS_SET_POSITION_LEN);
-    out[0] = DJIR_FOCUS_SET_POSITION;
-    out[1] = 0x00;
-    out[2] = 0x02;
-    put16(out + 3, m->position);
-    return (int)DJIR_FOCUS_SET_POSITION_LEN;
-}
-
-int djir_focus_calibrate_pack(const djir_focus_calibrate_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    ARGS();
-    CHECK(focus_operation_ok(m->operation), "operation");
-    ROOM(DJIR_FOCUS_CALIBRATE_LEN);
-    out[0] = DJIR_FOCUS_CALIBRATE;
-    out[1] = 0x00;
-    out[2] = m->operation;
-    return (int)DJIR_FOCUS_CALIBRATE_LEN;
-}
-
 int djir_focus_get_position_pack(uint8_t *out, size_t cap)
 {
     if (out == NULL) {
@@ -1085,7 +1179,7 @@ int djir_focus_motor_unpack(const uint8_t *p, size_t len, djir_focus_motor_t *ou
         if (len != DJIR_FOCUS_CALIBRATE_LEN) {
             return DJIR_E_LENGTH;
         }
-        if (p[1] != 0x00u || !focus_operation_ok(p[2])) {
+        if (p[1] != 0x00u || !focus_calibration_ok(p[2])) {
             return DJIR_E_VALUE;
         }
         m.calibrate.operation = p[2];
@@ -1101,31 +1195,6 @@ int djir_focus_motor_unpack(const uint8_t *p, size_t len, djir_focus_motor_t *ou
     }
     *out = m;
     return DJIR_OK;
-}
-
-int djir_focus_calibrate_reply_pack(const djir_focus_calibrate_reply_t *m, uint8_t *out, size_t cap,
-                                    const char **bad_field)
-{
-    (void)bad_field;
-    ROOM(DJIR_FOCUS_CALIBRATE_REPLY_LEN);
-    out[0] = m->return_code;
-    out[1] = DJIR_FOCUS_CALIBRATE;
-    out[2] = m->motor_type;
-    out[3] = m->result;
-    return (int)DJIR_FOCUS_CALIBRATE_REPLY_LEN;
-}
-
-int djir_focus_position_reply_pack(const djir_focus_position_reply_t *m, uint8_t *out, size_t cap,
-                                   const char **bad_field)
-{
-    (void)bad_field;
-    ROOM(DJIR_FOCUS_POSITION_REPLY_LEN);
-    out[0] = m->return_code;
-    out[1] = DJIR_FOCUS_GET_POSITION;
-    out[2] = m->motor_type;
-    out[3] = m->calibration;
-    put32(out + 4, m->position);
-    return (int)DJIR_FOCUS_POSITION_REPLY_LEN;
 }
 
 int djir_focus_reply_unpack(const uint8_t *p, size_t len, djir_focus_reply_t *out)
@@ -1159,13 +1228,6 @@ int djir_focus_reply_unpack(const uint8_t *p, size_t len, djir_focus_reply_t *ou
     return DJIR_OK;
 }
 
-/* --- 0D camera ------------------------------------------------------------------------------ */
-
-static int camera_command_ok(unsigned v)
-{
-    return (v >= DJIR_CAMERA_SHUTTER && v <= DJIR_CAMERA_CENTER_FOCUS) || v == DJIR_CAMERA_END_CENTER_FOCUS;
-}
-
 int djir_camera_control_pack(const djir_camera_control_t *m, uint8_t *out, size_t cap, const char **bad_field)
 {
     ARGS();
@@ -1187,65 +1249,5 @@ int djir_camera_control_unpack(const uint8_t *p, size_t len, djir_camera_control
         return DJIR_E_VALUE;
     }
     out->command = v;
-    return DJIR_OK;
-}
-
-int djir_get_camera_status_pack(const djir_get_camera_status_t *m, uint8_t *out, size_t cap,
-                                const char **bad_field)
-{
-    ARGS();
-    CHECK(m->query == DJIR_CAMERA_STATUS_QUERY_RECORDING_STATE, "query");
-    return pack_byte(out, cap, m->query);
-}
-
-int djir_get_camera_status_unpack(const uint8_t *p, size_t len, djir_get_camera_status_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_GET_CAMERA_STATUS_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    if (p[0] != DJIR_CAMERA_STATUS_QUERY_RECORDING_STATE) {
-        return DJIR_E_VALUE;
-    }
-    out->query = p[0];
-    return DJIR_OK;
-}
-
-int djir_camera_status_reply_pack(const djir_camera_status_reply_t *m, uint8_t *out, size_t cap,
-                                  const char **bad_field)
-{
-    (void)bad_field;
-    ROOM(DJIR_CAMERA_STATUS_REPLY_LEN);
-    out[0] = m->return_code;
-    out[1] = m->status;
-    return (int)DJIR_CAMERA_STATUS_REPLY_LEN;
-}
-
-int djir_camera_status_reply_unpack(const uint8_t *p, size_t len, djir_camera_status_reply_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_CAMERA_STATUS_REPLY_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    out->return_code = p[0];
-    out->status = p[1];
-    return DJIR_OK;
-}
-
-int djir_status_reply_pack(const djir_status_reply_t *m, uint8_t *out, size_t cap, const char **bad_field)
-{
-    (void)bad_field;
-    ROOM(DJIR_STATUS_REPLY_LEN);
-    out[0] = m->return_code;
-    return 1;
-}
-
-int djir_status_reply_unpack(const uint8_t *p, size_t len, djir_status_reply_t *out)
-{
-    UNPACK_ARGS();
-    if (len != DJIR_STATUS_REPLY_LEN) {
-        return DJIR_E_LENGTH;
-    }
-    out->return_code = p[0];
     return DJIR_OK;
 }

@@ -6,6 +6,8 @@
 #define R DJIR_REG_HAS_REPLY
 #define P DJIR_REG_PUSH
 
+/* <codegen:registry> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+/* clang-format off */
 static const djir_registry_entry_t gimbal_entries[] = {
     {0x0E, 0x00, R, "position_control"},
     {0x0E, 0x01, R, "speed_control"},
@@ -32,6 +34,8 @@ static const djir_registry_entry_t camera_entries[] = {
     {0x0D, 0x00, R, "camera_control"},
     {0x0D, 0x01, R, "camera_status"},
 };
+/* clang-format on */
+/* </codegen:registry> */
 
 #undef R
 #undef P
@@ -57,6 +61,115 @@ djir_layout_t djir_reply_layout(const uint8_t *data, size_t len)
     return (data != NULL && len >= 2u && djir_is_cmd_set(data[0])) ? DJIR_LAYOUT_LATEST : DJIR_LAYOUT_LEGACY;
 }
 
+/* <codegen:switches> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+/* clang-format off */
+/* (CmdSet << 8 | CmdID) of a command to its unpack function and union member. */
+static int decode_command_switch(unsigned key, const uint8_t *p, size_t len, djir_message_t *msg)
+{
+    switch (key) {
+    case 0x0E00u:
+        msg->type = DJIR_MSG_POSITION_CONTROL;
+        return djir_position_control_unpack(p, len, &msg->u.position_control);
+    case 0x0E01u:
+        msg->type = DJIR_MSG_SPEED_CONTROL;
+        return djir_speed_control_unpack(p, len, &msg->u.speed_control);
+    case 0x0E02u:
+        msg->type = DJIR_MSG_GET_ANGLES;
+        return djir_get_angles_unpack(p, len, &msg->u.get_angles);
+    case 0x0E03u:
+        msg->type = DJIR_MSG_SET_ANGLE_LIMITS;
+        return djir_set_angle_limits_unpack(p, len, &msg->u.set_angle_limits);
+    case 0x0E04u:
+        msg->type = DJIR_MSG_GET_ANGLE_LIMITS;
+        return djir_get_angle_limits_unpack(p, len, &msg->u.get_angle_limits);
+    case 0x0E05u:
+        msg->type = DJIR_MSG_SET_MOTOR_STIFFNESS;
+        return djir_set_motor_stiffness_unpack(p, len, &msg->u.set_motor_stiffness);
+    case 0x0E06u:
+        msg->type = DJIR_MSG_GET_MOTOR_STIFFNESS;
+        return djir_get_motor_stiffness_unpack(p, len, &msg->u.get_motor_stiffness);
+    case 0x0E07u:
+        msg->type = DJIR_MSG_SET_PUSH;
+        return djir_set_push_unpack(p, len, &msg->u.set_push);
+    case 0x0E08u:
+        msg->type = DJIR_MSG_PARAMETER_PUSH;
+        return djir_parameter_push_unpack(p, len, &msg->u.parameter_push);
+    case 0x0E09u:
+        msg->type = DJIR_MSG_MODULE_VERSION;
+        return djir_module_version_unpack(p, len, &msg->u.module_version);
+    case 0x0E0Au:
+        msg->type = DJIR_MSG_EXTERNAL_CONTROL;
+        return djir_external_control_unpack(p, len, &msg->u.external_control);
+    case 0x0E0Bu:
+        msg->type = DJIR_MSG_GET_USER_PARAMS;
+        return djir_get_user_params_unpack(p, len, &msg->u.get_user_params);
+    case 0x0E0Cu:
+        msg->type = DJIR_MSG_SET_USER_PARAMS;
+        return djir_set_user_params_unpack(p, len, &msg->u.set_user_params);
+    case 0x0E0Du:
+        msg->type = DJIR_MSG_SET_OPERATING_MODE;
+        return djir_set_operating_mode_unpack(p, len, &msg->u.set_operating_mode);
+    case 0x0E0Eu:
+        msg->type = DJIR_MSG_RECENTER_SELFIE_FOLLOW;
+        return djir_recenter_selfie_follow_unpack(p, len, &msg->u.recenter_selfie_follow);
+    case 0x0E0Fu:
+        msg->type = DJIR_MSG_AUTO_TUNE;
+        return djir_auto_tune_unpack(p, len, &msg->u.auto_tune);
+    case 0x0E10u:
+        msg->type = DJIR_MSG_AUTO_TUNE_STATUS;
+        return djir_auto_tune_status_unpack(p, len, &msg->u.auto_tune_status);
+    case 0x0E11u:
+        msg->type = DJIR_MSG_ACTIVE_TRACK;
+        return djir_active_track_unpack(p, len, &msg->u.active_track);
+    case 0x0E12u:
+        msg->type = DJIR_MSG_FOCUS_MOTOR;
+        return djir_focus_motor_unpack(p, len, &msg->u.focus_motor);
+    case 0x0D00u:
+        msg->type = DJIR_MSG_CAMERA_CONTROL;
+        return djir_camera_control_unpack(p, len, &msg->u.camera_control);
+    case 0x0D01u:
+        msg->type = DJIR_MSG_GET_CAMERA_STATUS;
+        return djir_get_camera_status_unpack(p, len, &msg->u.get_camera_status);
+    default: return DJIR_E_UNKNOWN;
+    }
+}
+
+/* A reply body to its unpack function and union member (registered commands only). */
+static int decode_reply_switch(unsigned key, const uint8_t *p, size_t len, djir_message_t *msg)
+{
+    switch (key) {
+    case 0x0E02u:
+        msg->type = DJIR_MSG_ANGLES_REPLY;
+        return djir_angles_reply_unpack(p, len, &msg->u.angles_reply);
+    case 0x0E04u:
+        msg->type = DJIR_MSG_ANGLE_LIMITS_REPLY;
+        return djir_angle_limits_reply_unpack(p, len, &msg->u.angle_limits_reply);
+    case 0x0E06u:
+        msg->type = DJIR_MSG_MOTOR_STIFFNESS_REPLY;
+        return djir_motor_stiffness_reply_unpack(p, len, &msg->u.motor_stiffness_reply);
+    case 0x0E09u:
+        msg->type = DJIR_MSG_MODULE_VERSION_REPLY;
+        return djir_module_version_reply_unpack(p, len, &msg->u.module_version_reply);
+    case 0x0E0Bu:
+        msg->type = DJIR_MSG_USER_PARAMS_REPLY;
+        return djir_user_params_reply_unpack(p, len, &msg->u.user_params_reply);
+    case 0x0E0Cu:
+        msg->type = DJIR_MSG_USER_PARAMS_REPLY;
+        return djir_user_params_reply_unpack(p, len, &msg->u.user_params_reply);
+    case 0x0E12u:
+        msg->type = DJIR_MSG_FOCUS_REPLY;
+        return djir_focus_reply_unpack(p, len, &msg->u.focus_reply);
+    case 0x0D01u:
+        msg->type = DJIR_MSG_CAMERA_STATUS_REPLY;
+        return djir_camera_status_reply_unpack(p, len, &msg->u.camera_status_reply);
+    default:
+        msg->type = DJIR_MSG_STATUS_REPLY;
+        return djir_status_reply_unpack(p, len, &msg->u.status_reply);
+    }
+}
+/* clang-format on */
+/* </codegen:switches> */
+
 int djir_decode_command(uint8_t cmd_set, uint8_t cmd_id, const uint8_t *p, size_t len, djir_message_t *msg)
 {
     int rc;
@@ -64,55 +177,7 @@ int djir_decode_command(uint8_t cmd_set, uint8_t cmd_id, const uint8_t *p, size_
         return DJIR_E_ARG;
     }
     msg->type = DJIR_MSG_NONE;
-    if (cmd_set == DJIR_CMD_SET_CAMERA) {
-        switch (cmd_id) {
-        case DJIR_CMD_CAMERA_CONTROL:
-            rc = djir_camera_control_unpack(p, len, &msg->u.camera_control);
-            msg->type = DJIR_MSG_CAMERA_CONTROL;
-            break;
-        case DJIR_CMD_CAMERA_STATUS:
-            rc = djir_get_camera_status_unpack(p, len, &msg->u.get_camera_status);
-            msg->type = DJIR_MSG_GET_CAMERA_STATUS;
-            break;
-        default:
-            return DJIR_E_UNKNOWN;
-        }
-    } else if (cmd_set == DJIR_CMD_SET_GIMBAL) {
-        switch (cmd_id) {
-#define CASE(ID, T, FN, MEMBER)                                                                                \
-    case ID:                                                                                                   \
-        rc = FN(p, len, &msg->u.MEMBER);                                                                       \
-        msg->type = T;                                                                                         \
-        break;
-            CASE(DJIR_CMD_POSITION_CONTROL, DJIR_MSG_POSITION_CONTROL, djir_position_control_unpack, position_control)
-            CASE(DJIR_CMD_SPEED_CONTROL, DJIR_MSG_SPEED_CONTROL, djir_speed_control_unpack, speed_control)
-            CASE(DJIR_CMD_GET_ANGLES, DJIR_MSG_GET_ANGLES, djir_get_angles_unpack, get_angles)
-            CASE(DJIR_CMD_SET_ANGLE_LIMITS, DJIR_MSG_SET_ANGLE_LIMITS, djir_set_angle_limits_unpack, set_angle_limits)
-            CASE(DJIR_CMD_GET_ANGLE_LIMITS, DJIR_MSG_GET_ANGLE_LIMITS, djir_get_angle_limits_unpack, get_angle_limits)
-            CASE(DJIR_CMD_SET_MOTOR_STIFFNESS, DJIR_MSG_SET_MOTOR_STIFFNESS, djir_set_motor_stiffness_unpack,
-                 set_motor_stiffness)
-            CASE(DJIR_CMD_GET_MOTOR_STIFFNESS, DJIR_MSG_GET_MOTOR_STIFFNESS, djir_get_motor_stiffness_unpack,
-                 get_motor_stiffness)
-            CASE(DJIR_CMD_SET_PUSH, DJIR_MSG_SET_PUSH, djir_set_push_unpack, set_push)
-            CASE(DJIR_CMD_PARAMETER_PUSH, DJIR_MSG_PARAMETER_PUSH, djir_parameter_push_unpack, parameter_push)
-            CASE(DJIR_CMD_MODULE_VERSION, DJIR_MSG_MODULE_VERSION, djir_module_version_unpack, module_version)
-            CASE(DJIR_CMD_EXTERNAL_CONTROL, DJIR_MSG_EXTERNAL_CONTROL, djir_external_control_unpack, external_control)
-            CASE(DJIR_CMD_GET_USER_PARAMS, DJIR_MSG_GET_USER_PARAMS, djir_get_user_params_unpack, get_user_params)
-            CASE(DJIR_CMD_SET_USER_PARAMS, DJIR_MSG_SET_USER_PARAMS, djir_set_user_params_unpack, set_user_params)
-            CASE(DJIR_CMD_SET_OPERATING_MODE, DJIR_MSG_SET_OPERATING_MODE, djir_set_operating_mode_unpack,
-                 set_operating_mode)
-            CASE(DJIR_CMD_RECENTER_SELFIE_FOLLOW, DJIR_MSG_RECENTER_SELFIE_FOLLOW, djir_recenter_selfie_follow_unpack,
-                 recenter_selfie_follow)
-            CASE(DJIR_CMD_AUTO_TUNE, DJIR_MSG_AUTO_TUNE, djir_auto_tune_unpack, auto_tune)
-            CASE(DJIR_CMD_AUTO_TUNE_STATUS, DJIR_MSG_AUTO_TUNE_STATUS, djir_auto_tune_status_unpack, auto_tune_status)
-            CASE(DJIR_CMD_ACTIVE_TRACK, DJIR_MSG_ACTIVE_TRACK, djir_active_track_unpack, active_track)
-            CASE(DJIR_CMD_FOCUS_MOTOR, DJIR_MSG_FOCUS_MOTOR, djir_focus_motor_unpack, focus_motor)
-        default:
-            return DJIR_E_UNKNOWN;
-        }
-    } else {
-        return DJIR_E_UNKNOWN;
-    }
+    rc = decode_command_switch((unsigned)cmd_set << 8 | cmd_id, p, len, msg);
     if (rc != DJIR_OK) {
         msg->type = DJIR_MSG_NONE;
     }
@@ -134,45 +199,7 @@ int djir_decode_reply(uint8_t cmd_set, uint8_t cmd_id, const uint8_t *p, size_t 
     if ((e->flags & DJIR_REG_HAS_REPLY) == 0u) {
         return DJIR_E_VALUE;
     }
-    if (cmd_set == DJIR_CMD_SET_CAMERA && cmd_id == DJIR_CMD_CAMERA_STATUS) {
-        rc = djir_camera_status_reply_unpack(p, len, &msg->u.camera_status_reply);
-        msg->type = DJIR_MSG_CAMERA_STATUS_REPLY;
-    } else if (cmd_set == DJIR_CMD_SET_CAMERA) {
-        rc = djir_status_reply_unpack(p, len, &msg->u.status_reply);
-        msg->type = DJIR_MSG_STATUS_REPLY;
-    } else {
-        switch (cmd_id) {
-        case DJIR_CMD_GET_ANGLES:
-            rc = djir_angles_reply_unpack(p, len, &msg->u.angles_reply);
-            msg->type = DJIR_MSG_ANGLES_REPLY;
-            break;
-        case DJIR_CMD_GET_ANGLE_LIMITS:
-            rc = djir_angle_limits_reply_unpack(p, len, &msg->u.angle_limits_reply);
-            msg->type = DJIR_MSG_ANGLE_LIMITS_REPLY;
-            break;
-        case DJIR_CMD_GET_MOTOR_STIFFNESS:
-            rc = djir_motor_stiffness_reply_unpack(p, len, &msg->u.motor_stiffness_reply);
-            msg->type = DJIR_MSG_MOTOR_STIFFNESS_REPLY;
-            break;
-        case DJIR_CMD_MODULE_VERSION:
-            rc = djir_module_version_reply_unpack(p, len, &msg->u.module_version_reply);
-            msg->type = DJIR_MSG_MODULE_VERSION_REPLY;
-            break;
-        case DJIR_CMD_GET_USER_PARAMS:
-        case DJIR_CMD_SET_USER_PARAMS:
-            rc = djir_user_params_reply_unpack(p, len, &msg->u.user_params_reply);
-            msg->type = DJIR_MSG_USER_PARAMS_REPLY;
-            break;
-        case DJIR_CMD_FOCUS_MOTOR:
-            rc = djir_focus_reply_unpack(p, len, &msg->u.focus_reply);
-            msg->type = DJIR_MSG_FOCUS_REPLY;
-            break;
-        default:
-            rc = djir_status_reply_unpack(p, len, &msg->u.status_reply);
-            msg->type = DJIR_MSG_STATUS_REPLY;
-            break;
-        }
-    }
+    rc = decode_reply_switch((unsigned)cmd_set << 8 | cmd_id, p, len, msg);
     if (rc != DJIR_OK && len > 0u && p[0] != DJIR_RETURN_SUCCESS) {
         /* A failed reply may be cut short: only its return code counts. */
         msg->type = DJIR_MSG_STATUS_REPLY;

@@ -83,35 +83,29 @@ typedef struct {
     const char *name;
 } enum_name_t;
 
-static const enum_name_t E_RETURN[] = {{0x00, "success"}, {0x01, "parse_error"}, {0x02, "execution_failed"},
-                                       {0xFF, "undefined_error"}, {0, NULL}};
-static const enum_name_t E_ANGLE_QUERY[] = {{0, "none"}, {1, "attitude"}, {2, "joint"}, {0, NULL}};
-static const enum_name_t E_ANGLE_TYPE[] = {{0, "not_ready"}, {1, "attitude"}, {2, "joint"}, {0, NULL}};
-static const enum_name_t E_PUSH_ACTION[] = {{0, "none"}, {1, "enable"}, {2, "disable"}, {0, NULL}};
-static const enum_name_t E_ORIENTATION[] = {{0x00, "none"},          {0x01, "landscape"},
-                                            {0x02, "landscape_180"}, {0x03, "portrait_90"},
-                                            {0x04, "portrait_minus_90"}, {0x05, "toggle"},
-                                            {0xFF, "default"},       {0, NULL}};
-static const enum_name_t E_FOLLOW[] = {{0x00, "lock"}, {0x02, "yaw_follow"}, {0x03, "sport"},
-                                       {0xFE, "unchanged"}, {0, NULL}};
-static const enum_name_t E_MODE_ACTION[] = {{0, "none"}, {1, "recenter"}, {2, "selfie"}, {0, NULL}};
-static const enum_name_t E_TUNE_TYPE[] = {{0, "default"}, {1, "single_attitude"}, {0, NULL}};
-static const enum_name_t E_TUNE_STATE[] = {{0, "none"}, {1, "running"}, {2, "done"}, {3, "error"}, {0, NULL}};
-static const enum_name_t E_TRACK[] = {{3, "toggle"}, {0, NULL}};
-static const enum_name_t E_FOCUS_SUB[] = {{0x01, "set_position"}, {0x02, "calibrate"}, {0x15, "get_position"},
-                                          {0, NULL}};
-static const enum_name_t E_FOCUS_CAL[] = {{0, "none"},    {1, "auto"}, {2, "manual"}, {4, "set_min"},
-                                          {5, "set_max"}, {6, "stop"}, {0, NULL}};
-static const enum_name_t E_FOCUS_RESULT[] = {{0, "ok"}, {1, "failed"}, {0, NULL}};
-static const enum_name_t E_FOCUS_STATE[] = {{1, "none"}, {2, "calibrating"}, {3, "done"}, {0, NULL}};
-static const enum_name_t E_CAMERA[] = {{1, "shutter"},      {2, "stop_shutter"}, {3, "start_recording"},
-                                       {4, "stop_recording"}, {5, "center_focus"}, {0x0B, "end_center_focus"},
-                                       {0, NULL}};
-static const enum_name_t E_CAMERA_QUERY[] = {{1, "recording_state"}, {0, NULL}};
-static const enum_name_t E_RECORDING[] = {{0, "not_recording"}, {2, "recording"}, {0, NULL}};
-static const enum_name_t E_CONTROLLER[] = {{1, "joystick"}, {2, "dial"}, {0, NULL}};
-static const enum_name_t E_ROLL_MODE[] = {{0, "three_axis"}, {1, "two_axis"}, {2, "roll_360"}, {3, "roll_360_3d"},
-                                          {0, NULL}};
+/* <codegen:names> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+/* clang-format off */
+static const enum_name_t E_RETURN_CODE[] = {{0x00, "success"}, {0x01, "parse_error"}, {0x02, "execution_failed"}, {0xFF, "undefined_error"}, {0, NULL}};
+static const enum_name_t E_ANGLE_QUERY[] = {{0x00, "none"}, {0x01, "attitude"}, {0x02, "joint"}, {0, NULL}};
+static const enum_name_t E_ANGLE_TYPE[] = {{0x00, "not_ready"}, {0x01, "attitude"}, {0x02, "joint"}, {0, NULL}};
+static const enum_name_t E_PUSH_ACTION[] = {{0x00, "none"}, {0x01, "enable"}, {0x02, "disable"}, {0, NULL}};
+static const enum_name_t E_CONTROLLER_TYPE[] = {{0x00, "unknown"}, {0x01, "joystick"}, {0x02, "dial"}, {0, NULL}};
+static const enum_name_t E_ORIENTATION[] = {{0x00, "none"}, {0x01, "landscape"}, {0x02, "landscape_180"}, {0x03, "portrait_90"}, {0x04, "portrait_minus_90"}, {0x05, "toggle"}, {0xFF, "default"}, {0, NULL}};
+static const enum_name_t E_FOLLOW_MODE[] = {{0x00, "lock"}, {0x02, "yaw_follow"}, {0x03, "sport"}, {0xFE, "unchanged"}, {0, NULL}};
+static const enum_name_t E_MODE_ACTION[] = {{0x00, "none"}, {0x01, "recenter"}, {0x02, "selfie"}, {0, NULL}};
+static const enum_name_t E_AUTO_TUNE_TYPE[] = {{0x00, "default"}, {0x01, "single_attitude"}, {0, NULL}};
+static const enum_name_t E_AUTO_TUNE_STATE[] = {{0x00, "none"}, {0x01, "running"}, {0x02, "done"}, {0x03, "error"}, {0, NULL}};
+static const enum_name_t E_TRACK_ACTION[] = {{0x03, "toggle"}, {0, NULL}};
+static const enum_name_t E_FOCUS_SUB_COMMAND[] = {{0x01, "set_position"}, {0x02, "calibrate"}, {0x15, "get_position"}, {0, NULL}};
+static const enum_name_t E_FOCUS_CALIBRATION[] = {{0x00, "none"}, {0x01, "auto"}, {0x02, "manual"}, {0x04, "set_min"}, {0x05, "set_max"}, {0x06, "stop"}, {0, NULL}};
+static const enum_name_t E_FOCUS_RESULT[] = {{0x00, "ok"}, {0x01, "failed"}, {0, NULL}};
+static const enum_name_t E_FOCUS_CALIBRATION_STATE[] = {{0x01, "none"}, {0x02, "calibrating"}, {0x03, "done"}, {0, NULL}};
+static const enum_name_t E_CAMERA_COMMAND[] = {{0x01, "shutter"}, {0x02, "stop_shutter"}, {0x03, "start_recording"}, {0x04, "stop_recording"}, {0x05, "center_focus"}, {0x0B, "end_center_focus"}, {0, NULL}};
+static const enum_name_t E_CAMERA_STATUS_QUERY[] = {{0x01, "recording_state"}, {0, NULL}};
+static const enum_name_t E_RECORDING_STATE[] = {{0x00, "not_recording"}, {0x02, "recording"}, {0, NULL}};
+static const enum_name_t E_ROLL_MODE[] = {{0x00, "three_axis"}, {0x01, "two_axis"}, {0x02, "roll_360"}, {0x03, "roll_360_3d"}, {0, NULL}};
+/* clang-format on */
+/* </codegen:names> */
 
 static void f_enum(dd_driver_t *d, const char *k, const enum_name_t *t, unsigned v)
 {
@@ -202,6 +196,8 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
 {
     put(d, "{", 1);
     switch (m->type) {
+        /* <codegen:render> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit */
+        /* clang-format off */
     case DJIR_MSG_POSITION_CONTROL: {
         const djir_position_control_t *x = &m->u.position_control;
         f_tenths(d, "yaw", x->yaw);
@@ -223,7 +219,11 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
         f_bool(d, "ignore_focal_length", x->ignore_focal_length);
         break;
     }
-    case DJIR_MSG_GET_ANGLES: f_enum(d, "query", E_ANGLE_QUERY, m->u.get_angles.query); break;
+    case DJIR_MSG_GET_ANGLES: {
+        const djir_get_angles_t *x = &m->u.get_angles;
+        f_enum(d, "query", E_ANGLE_QUERY, x->query);
+        break;
+    }
     case DJIR_MSG_SET_ANGLE_LIMITS: {
         const djir_set_angle_limits_t *x = &m->u.set_angle_limits;
         f_bool(d, "apply", x->apply);
@@ -235,7 +235,11 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
         f_int(d, "roll_min", x->roll_min);
         break;
     }
-    case DJIR_MSG_GET_ANGLE_LIMITS: f_bool(d, "query", m->u.get_angle_limits.query); break;
+    case DJIR_MSG_GET_ANGLE_LIMITS: {
+        const djir_get_angle_limits_t *x = &m->u.get_angle_limits;
+        f_bool(d, "query", x->query);
+        break;
+    }
     case DJIR_MSG_SET_MOTOR_STIFFNESS: {
         const djir_set_motor_stiffness_t *x = &m->u.set_motor_stiffness;
         f_bool(d, "apply", x->apply);
@@ -244,8 +248,16 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
         f_int(d, "yaw", x->yaw);
         break;
     }
-    case DJIR_MSG_GET_MOTOR_STIFFNESS: f_bool(d, "query", m->u.get_motor_stiffness.query); break;
-    case DJIR_MSG_SET_PUSH: f_enum(d, "action", E_PUSH_ACTION, m->u.set_push.action); break;
+    case DJIR_MSG_GET_MOTOR_STIFFNESS: {
+        const djir_get_motor_stiffness_t *x = &m->u.get_motor_stiffness;
+        f_bool(d, "query", x->query);
+        break;
+    }
+    case DJIR_MSG_SET_PUSH: {
+        const djir_set_push_t *x = &m->u.set_push;
+        f_enum(d, "action", E_PUSH_ACTION, x->action);
+        break;
+    }
     case DJIR_MSG_PARAMETER_PUSH: {
         const djir_parameter_push_t *x = &m->u.parameter_push;
         f_bool(d, "angles_valid", x->angles_valid);
@@ -268,6 +280,94 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
         f_int(d, "roll_stiffness", x->roll_stiffness);
         break;
     }
+    case DJIR_MSG_SET_OPERATING_MODE: {
+        const djir_set_operating_mode_t *x = &m->u.set_operating_mode;
+        f_int(d, "operating_mode", x->operating_mode);
+        f_enum(d, "orientation", E_ORIENTATION, x->orientation);
+        break;
+    }
+    case DJIR_MSG_RECENTER_SELFIE_FOLLOW: {
+        const djir_recenter_selfie_follow_t *x = &m->u.recenter_selfie_follow;
+        f_enum(d, "mode", E_FOLLOW_MODE, x->mode);
+        f_enum(d, "action", E_MODE_ACTION, x->action);
+        break;
+    }
+    case DJIR_MSG_AUTO_TUNE: {
+        const djir_auto_tune_t *x = &m->u.auto_tune;
+        f_bool(d, "start", x->start);
+        f_enum(d, "tune_type", E_AUTO_TUNE_TYPE, x->tune_type);
+        break;
+    }
+    case DJIR_MSG_AUTO_TUNE_STATUS: {
+        const djir_auto_tune_status_t *x = &m->u.auto_tune_status;
+        f_enum(d, "status", E_AUTO_TUNE_STATE, x->status);
+        f_int(d, "progress", x->progress);
+        f_int(d, "error_code", (long)x->error_code);
+        break;
+    }
+    case DJIR_MSG_ACTIVE_TRACK: {
+        const djir_active_track_t *x = &m->u.active_track;
+        f_enum(d, "action", E_TRACK_ACTION, x->action);
+        break;
+    }
+    case DJIR_MSG_CAMERA_CONTROL: {
+        const djir_camera_control_t *x = &m->u.camera_control;
+        f_enum(d, "command", E_CAMERA_COMMAND, x->command);
+        break;
+    }
+    case DJIR_MSG_GET_CAMERA_STATUS: {
+        const djir_get_camera_status_t *x = &m->u.get_camera_status;
+        f_enum(d, "query", E_CAMERA_STATUS_QUERY, x->query);
+        break;
+    }
+    case DJIR_MSG_STATUS_REPLY: {
+        const djir_status_reply_t *x = &m->u.status_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        break;
+    }
+    case DJIR_MSG_ANGLES_REPLY: {
+        const djir_angles_reply_t *x = &m->u.angles_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        f_enum(d, "data_type", E_ANGLE_TYPE, x->data_type);
+        f_tenths(d, "yaw", x->yaw);
+        f_tenths(d, "roll", x->roll);
+        f_tenths(d, "pitch", x->pitch);
+        break;
+    }
+    case DJIR_MSG_ANGLE_LIMITS_REPLY: {
+        const djir_angle_limits_reply_t *x = &m->u.angle_limits_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        f_int(d, "pitch_max", x->pitch_max);
+        f_int(d, "pitch_min", x->pitch_min);
+        f_int(d, "yaw_max", x->yaw_max);
+        f_int(d, "yaw_min", x->yaw_min);
+        f_int(d, "roll_max", x->roll_max);
+        f_int(d, "roll_min", x->roll_min);
+        break;
+    }
+    case DJIR_MSG_MOTOR_STIFFNESS_REPLY: {
+        const djir_motor_stiffness_reply_t *x = &m->u.motor_stiffness_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        f_int(d, "pitch", x->pitch);
+        f_int(d, "yaw", x->yaw);
+        f_int(d, "roll", x->roll);
+        break;
+    }
+    case DJIR_MSG_MODULE_VERSION_REPLY: {
+        const djir_module_version_reply_t *x = &m->u.module_version_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        f_int(d, "device_id", (long)x->device_id);
+        f_version(d, "version", x->version);
+        break;
+    }
+    case DJIR_MSG_CAMERA_STATUS_REPLY: {
+        const djir_camera_status_reply_t *x = &m->u.camera_status_reply;
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
+        f_enum(d, "status", E_RECORDING_STATE, x->status);
+        break;
+    }
+        /* clang-format on */
+        /* </codegen:render> */
     case DJIR_MSG_MODULE_VERSION: {
         const djir_module_version_t *x = &m->u.module_version;
         f_int(d, "device_id", (long)x->device_id);
@@ -281,7 +381,7 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
     }
     case DJIR_MSG_EXTERNAL_CONTROL: {
         const djir_external_control_t *x = &m->u.external_control;
-        f_enum(d, "device_type", E_CONTROLLER, x->device_type);
+        f_enum(d, "device_type", E_CONTROLLER_TYPE, x->device_type);
         if (x->device_type == DJIR_CONTROLLER_JOYSTICK) {
             f_int(d, "pitch_speed", x->joystick.pitch_speed);
             f_int(d, "roll_speed", x->joystick.roll_speed);
@@ -305,93 +405,35 @@ static void render_fields(dd_driver_t *d, const djir_message_t *m)
         break;
     }
     case DJIR_MSG_SET_USER_PARAMS: f_params(d, "params", m->u.set_user_params.params, m->u.set_user_params.len); break;
-    case DJIR_MSG_SET_OPERATING_MODE:
-        f_int(d, "operating_mode", m->u.set_operating_mode.operating_mode);
-        f_enum(d, "orientation", E_ORIENTATION, m->u.set_operating_mode.orientation);
-        break;
-    case DJIR_MSG_RECENTER_SELFIE_FOLLOW:
-        f_enum(d, "mode", E_FOLLOW, m->u.recenter_selfie_follow.mode);
-        f_enum(d, "action", E_MODE_ACTION, m->u.recenter_selfie_follow.action);
-        break;
-    case DJIR_MSG_AUTO_TUNE:
-        f_bool(d, "start", m->u.auto_tune.start);
-        f_enum(d, "tune_type", E_TUNE_TYPE, m->u.auto_tune.tune_type);
-        break;
-    case DJIR_MSG_AUTO_TUNE_STATUS:
-        f_enum(d, "status", E_TUNE_STATE, m->u.auto_tune_status.status);
-        f_int(d, "progress", m->u.auto_tune_status.progress);
-        f_int(d, "error_code", (long)m->u.auto_tune_status.error_code);
-        break;
-    case DJIR_MSG_ACTIVE_TRACK: f_enum(d, "action", E_TRACK, m->u.active_track.action); break;
     case DJIR_MSG_FOCUS_MOTOR: {
         const djir_focus_motor_t *x = &m->u.focus_motor;
-        f_enum(d, "sub_command", E_FOCUS_SUB, x->sub_command);
+        f_enum(d, "sub_command", E_FOCUS_SUB_COMMAND, x->sub_command);
         if (x->sub_command == DJIR_FOCUS_SET_POSITION) {
             f_int(d, "position", x->set_position.position);
         } else if (x->sub_command == DJIR_FOCUS_CALIBRATE) {
-            f_enum(d, "operation", E_FOCUS_CAL, x->calibrate.operation);
+            f_enum(d, "operation", E_FOCUS_CALIBRATION, x->calibrate.operation);
         }
         break;
     }
-    case DJIR_MSG_CAMERA_CONTROL: f_enum(d, "command", E_CAMERA, m->u.camera_control.command); break;
-    case DJIR_MSG_GET_CAMERA_STATUS: f_enum(d, "query", E_CAMERA_QUERY, m->u.get_camera_status.query); break;
-    case DJIR_MSG_STATUS_REPLY: f_enum(d, "return_code", E_RETURN, m->u.status_reply.return_code); break;
-    case DJIR_MSG_ANGLES_REPLY: {
-        const djir_angles_reply_t *x = &m->u.angles_reply;
-        f_enum(d, "return_code", E_RETURN, x->return_code);
-        f_enum(d, "data_type", E_ANGLE_TYPE, x->data_type);
-        f_tenths(d, "yaw", x->yaw);
-        f_tenths(d, "roll", x->roll);
-        f_tenths(d, "pitch", x->pitch);
-        break;
-    }
-    case DJIR_MSG_ANGLE_LIMITS_REPLY: {
-        const djir_angle_limits_reply_t *x = &m->u.angle_limits_reply;
-        f_enum(d, "return_code", E_RETURN, x->return_code);
-        f_int(d, "pitch_max", x->pitch_max);
-        f_int(d, "pitch_min", x->pitch_min);
-        f_int(d, "yaw_max", x->yaw_max);
-        f_int(d, "yaw_min", x->yaw_min);
-        f_int(d, "roll_max", x->roll_max);
-        f_int(d, "roll_min", x->roll_min);
-        break;
-    }
-    case DJIR_MSG_MOTOR_STIFFNESS_REPLY: {
-        const djir_motor_stiffness_reply_t *x = &m->u.motor_stiffness_reply;
-        f_enum(d, "return_code", E_RETURN, x->return_code);
-        f_int(d, "pitch", x->pitch);
-        f_int(d, "yaw", x->yaw);
-        f_int(d, "roll", x->roll);
-        break;
-    }
-    case DJIR_MSG_MODULE_VERSION_REPLY:
-        f_enum(d, "return_code", E_RETURN, m->u.module_version_reply.return_code);
-        f_int(d, "device_id", (long)m->u.module_version_reply.device_id);
-        f_version(d, "version", m->u.module_version_reply.version);
-        break;
     case DJIR_MSG_USER_PARAMS_REPLY:
-        f_enum(d, "return_code", E_RETURN, m->u.user_params_reply.return_code);
+        f_enum(d, "return_code", E_RETURN_CODE, m->u.user_params_reply.return_code);
         f_params(d, "params", m->u.user_params_reply.params, m->u.user_params_reply.len);
         break;
     case DJIR_MSG_FOCUS_REPLY: {
         const djir_focus_reply_t *x = &m->u.focus_reply;
-        f_enum(d, "return_code", E_RETURN, x->return_code);
+        f_enum(d, "return_code", E_RETURN_CODE, x->return_code);
         if (x->sub_command == DJIR_FOCUS_CALIBRATE) {
-            f_enum(d, "sub_command", E_FOCUS_SUB, x->sub_command);
+            f_enum(d, "sub_command", E_FOCUS_SUB_COMMAND, x->sub_command);
             f_int(d, "motor_type", x->calibrate.motor_type);
             f_enum(d, "result", E_FOCUS_RESULT, x->calibrate.result);
         } else if (x->sub_command == DJIR_FOCUS_GET_POSITION) {
-            f_enum(d, "sub_command", E_FOCUS_SUB, x->sub_command);
+            f_enum(d, "sub_command", E_FOCUS_SUB_COMMAND, x->sub_command);
             f_int(d, "motor_type", x->position.motor_type);
-            f_enum(d, "calibration", E_FOCUS_STATE, x->position.calibration);
+            f_enum(d, "calibration", E_FOCUS_CALIBRATION_STATE, x->position.calibration);
             f_int(d, "position", (long)x->position.position);
         }
         break;
     }
-    case DJIR_MSG_CAMERA_STATUS_REPLY:
-        f_enum(d, "return_code", E_RETURN, m->u.camera_status_reply.return_code);
-        f_enum(d, "status", E_RECORDING, m->u.camera_status_reply.status);
-        break;
     default: break;
     }
     put(d, "}", 1);

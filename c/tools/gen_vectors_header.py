@@ -42,9 +42,12 @@ def dumps(obj: Any) -> str:
     return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
 
 
-ENUMS = {
-    "query_angles": {"none": 0, "attitude": 1, "joint": 2},
+# <codegen:tables> generated from protocol/spec.py by python/tools/codegen.py (make gen); do not edit
+ENUMS: dict[str, dict[str, int]] = {
+    "angle_query": {"none": 0, "attitude": 1, "joint": 2},
+    "angle_type": {"not_ready": 0, "attitude": 1, "joint": 2},
     "push_action": {"none": 0, "enable": 1, "disable": 2},
+    "controller_type": {"unknown": 0, "joystick": 1, "dial": 2},
     "orientation": {
         "none": 0,
         "landscape": 1,
@@ -52,36 +55,40 @@ ENUMS = {
         "portrait_90": 3,
         "portrait_minus_90": 4,
         "toggle": 5,
-        "default": 0xFF,
+        "default": 255,
     },
-    "follow_mode": {"lock": 0, "yaw_follow": 2, "sport": 3, "unchanged": 0xFE},
+    "follow_mode": {"lock": 0, "yaw_follow": 2, "sport": 3, "unchanged": 254},
     "mode_action": {"none": 0, "recenter": 1, "selfie": 2},
-    "tune_type": {"default": 0, "single_attitude": 1},
+    "auto_tune_type": {"default": 0, "single_attitude": 1},
+    "auto_tune_state": {"none": 0, "running": 1, "done": 2, "error": 3},
     "track_action": {"toggle": 3},
-    "focus_cal": {"none": 0, "auto": 1, "manual": 2, "set_min": 4, "set_max": 5, "stop": 6},
-    "camera": {
+    "focus_sub_command": {"set_position": 1, "calibrate": 2, "get_position": 21},
+    "focus_calibration": {"none": 0, "auto": 1, "manual": 2, "set_min": 4, "set_max": 5, "stop": 6},
+    "focus_result": {"ok": 0, "failed": 1},
+    "focus_calibration_state": {"none": 1, "calibrating": 2, "done": 3},
+    "camera_command": {
         "shutter": 1,
         "stop_shutter": 2,
         "start_recording": 3,
         "stop_recording": 4,
         "center_focus": 5,
-        "end_center_focus": 0x0B,
+        "end_center_focus": 11,
     },
-    "camera_query": {"recording_state": 1},
+    "camera_status_query": {"recording_state": 1},
+    "recording_state": {"not_recording": 0, "recording": 2},
     "roll_mode": {"three_axis": 0, "two_axis": 1, "roll_360": 2, "roll_360_3d": 3},
 }
 
 # command -> (C type, pack function, defaults (C statements), {field: kind})
-T16 = ("tenths", -32768, 32767)
 COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {
     "position_control": (
         "djir_position_control_t",
         "djir_position_control_pack",
         ["m.absolute = true;", "m.time_for_action = 10;"],
         {
-            "yaw": T16,
-            "roll": T16,
-            "pitch": T16,
+            "yaw": ("tenths", -32768, 32767),
+            "roll": ("tenths", -32768, 32767),
+            "pitch": ("tenths", -32768, 32767),
             "absolute": ("bool",),
             "ignore_yaw": ("bool",),
             "ignore_roll": ("bool",),
@@ -92,37 +99,62 @@ COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {
     "speed_control": (
         "djir_speed_control_t",
         "djir_speed_control_pack",
-        [],
+        ["m.take_control = true;", "m.ignore_focal_length = true;"],
         {
-            "yaw_speed": T16,
-            "roll_speed": T16,
-            "pitch_speed": T16,
+            "yaw_speed": ("tenths", -32768, 32767),
+            "roll_speed": ("tenths", -32768, 32767),
+            "pitch_speed": ("tenths", -32768, 32767),
             "take_control": ("bool",),
             "ignore_focal_length": ("bool",),
         },
     ),
-    "get_angles": ("djir_get_angles_t", "djir_get_angles_pack", ["m.query = 1;"], {"query": ("enum", "query_angles")}),
+    "get_angles": ("djir_get_angles_t", "djir_get_angles_pack", ["m.query = 1;"], {"query": ("enum", "angle_query")}),
     "set_angle_limits": (
         "djir_set_angle_limits_t",
         "djir_set_angle_limits_pack",
-        [],
+        [
+            "m.apply = true;",
+            "m.pitch_max = 145;",
+            "m.pitch_min = 55;",
+            "m.yaw_max = 179;",
+            "m.yaw_min = 179;",
+            "m.roll_max = 30;",
+            "m.roll_min = 30;",
+        ],
         {
             "apply": ("bool",),
-            **{k: ("int", 0, 255) for k in ("pitch_max", "pitch_min", "yaw_max", "yaw_min", "roll_max", "roll_min")},
+            "pitch_max": ("int", 0, 255),
+            "pitch_min": ("int", 0, 255),
+            "yaw_max": ("int", 0, 255),
+            "yaw_min": ("int", 0, 255),
+            "roll_max": ("int", 0, 255),
+            "roll_min": ("int", 0, 255),
         },
+    ),
+    "get_angle_limits": (
+        "djir_get_angle_limits_t",
+        "djir_get_angle_limits_pack",
+        ["m.query = true;"],
+        {"query": ("bool",)},
     ),
     "set_motor_stiffness": (
         "djir_set_motor_stiffness_t",
         "djir_set_motor_stiffness_pack",
-        [],
+        ["m.apply = true;"],
         {"apply": ("bool",), "pitch": ("int", 0, 255), "roll": ("int", 0, 255), "yaw": ("int", 0, 255)},
+    ),
+    "get_motor_stiffness": (
+        "djir_get_motor_stiffness_t",
+        "djir_get_motor_stiffness_pack",
+        ["m.query = true;"],
+        {"query": ("bool",)},
     ),
     "set_push": ("djir_set_push_t", "djir_set_push_pack", ["m.action = 1;"], {"action": ("enum", "push_action")}),
     "module_version": (
         "djir_module_version_t",
         "djir_module_version_pack",
         ["m.device_id = 1;"],
-        {"device_id": ("int", 0, 0xFFFFFFFF), "version": ("version",)},
+        {"device_id": ("int", 0, 4294967295), "version": ("version",)},
     ),
     "set_operating_mode": (
         "djir_set_operating_mode_t",
@@ -133,14 +165,14 @@ COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {
     "recenter_selfie_follow": (
         "djir_recenter_selfie_follow_t",
         "djir_recenter_selfie_follow_pack",
-        ["m.mode = 0xFE;", "m.action = 1;"],
+        ["m.mode = 254;", "m.action = 1;"],
         {"mode": ("enum", "follow_mode"), "action": ("enum", "mode_action")},
     ),
     "auto_tune": (
         "djir_auto_tune_t",
         "djir_auto_tune_pack",
         ["m.start = true;"],
-        {"start": ("bool",), "tune_type": ("enum", "tune_type")},
+        {"start": ("bool",), "tune_type": ("enum", "auto_tune_type")},
     ),
     "active_track": (
         "djir_active_track_t",
@@ -152,13 +184,13 @@ COMMANDS: dict[str, tuple[str, str, list[str], dict[str, Any]]] = {
         "djir_camera_control_t",
         "djir_camera_control_pack",
         ["m.command = 1;"],
-        {"command": ("enum16", "camera")},
+        {"command": ("enum16", "camera_command")},
     ),
     "camera_status": (
         "djir_get_camera_status_t",
         "djir_get_camera_status_pack",
         ["m.query = 1;"],
-        {"query": ("enum", "camera_query")},
+        {"query": ("enum", "camera_status_query")},
     ),
 }
 VARIANTS = {
@@ -166,7 +198,11 @@ VARIANTS = {
         "djir_joystick_control_t",
         "djir_joystick_control_pack",
         [],
-        {k: ("int", -32768, 32767) for k in ("pitch_speed", "roll_speed", "yaw_speed")},
+        {
+            "pitch_speed": ("int", -32768, 32767),
+            "roll_speed": ("int", -32768, 32767),
+            "yaw_speed": ("int", -32768, 32767),
+        },
     ),
     ("external_control", "dial"): (
         "djir_dial_control_t",
@@ -174,19 +210,20 @@ VARIANTS = {
         [],
         {"dial_speed": ("int", -32768, 32767)},
     ),
+    ("focus_motor", "calibrate"): (
+        "djir_focus_calibrate_t",
+        "djir_focus_calibrate_pack",
+        ["m.operation = 1;"],
+        {"operation": ("enum", "focus_calibration")},
+    ),
     ("focus_motor", "set_position"): (
         "djir_focus_set_position_t",
         "djir_focus_set_position_pack",
         [],
         {"position": ("int", 0, 65535)},
     ),
-    ("focus_motor", "calibrate"): (
-        "djir_focus_calibrate_t",
-        "djir_focus_calibrate_pack",
-        ["m.operation = 1;"],
-        {"operation": ("enum", "focus_cal")},
-    ),
 }
+# </codegen:tables>
 
 
 class TypeRefused(Exception):

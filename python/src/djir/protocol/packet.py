@@ -51,9 +51,13 @@ CMD_TYPE_REPLY = 0x20
 _HEADER = struct.Struct("<BHBB3sH")
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Packet:
-    """One framed packet. ``data`` is everything between the CRC16 and the CRC32."""
+    """One framed packet. ``data`` is everything between the CRC16 and the CRC32.
+
+    (Not ``slots``: :func:`packet_from_wire` and the reassembler build one per received
+    packet by storing into its ``__dict__``, far cheaper than six frozen slot writes.)
+    """
 
     data: bytes
     seq: int = 0
@@ -106,7 +110,6 @@ class Packet:
 
 
 _new = object.__new__
-_set = object.__setattr__
 
 
 def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: int, reserved: bytes) -> Packet:
@@ -117,12 +120,13 @@ def packet_from_wire(data: bytes, seq: int, cmd_type: int, enc: int, version: in
     reassembler's hot path.
     """
     p: Packet = _new(Packet)
-    _set(p, "data", data)
-    _set(p, "seq", seq)
-    _set(p, "cmd_type", cmd_type)
-    _set(p, "enc", enc)
-    _set(p, "version", version)
-    _set(p, "reserved", reserved)
+    d = p.__dict__
+    d["data"] = data
+    d["seq"] = seq
+    d["cmd_type"] = cmd_type
+    d["enc"] = enc
+    d["version"] = version
+    d["reserved"] = reserved
     return p
 
 
