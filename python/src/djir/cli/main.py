@@ -64,6 +64,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "Record the attitude while you move the gimbal (by hand or joystick) into FILE.",
     ),
     "replay": ("motion_cmds:replay_cmd", "Replay a recording FILE (from `djir record`) with its timing."),
+    "ros2": ("ros2_cmd:ros2_group", "Serve the gimbal on ROS 2 topics over DDS (Cyclone DDS, as rmw_cyclonedds_cpp)."),
     "run": ("motion_cmds:run_cmd", "Run a keyframe sequence FILE (docs/motion.md); Ctrl-C stops and releases."),
     "serve": (
         "serve_cmd:serve_cmd",
