@@ -17,7 +17,7 @@ all: test
 $(STAMP): python/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e 'python[dev]'
+	$(PY) -m pip install --quiet -e 'python[dev,ros2]'
 	touch $(STAMP)
 
 setup: $(STAMP)

@@ -32,6 +32,11 @@ OWN_CHECK: dict[str, str] = {
     "frame": "offline packet builder: each option is a codec field by the same name, built by the codec",
     "sim": "the emulator's settings: EmulatorConfig validates them (exit 2)",
 }
+#: Commands that open no CAN adapter: out-of-range values still exit 2, but the bound
+#: itself does not lead to the missing adapter's exit 3.
+NO_ADAPTER: dict[str, str] = {
+    "ros2 list": "lists gimbals found on DDS; opens no bus",
+}
 #: Arguments a command needs besides the option being probed.
 BASE: dict[str, list[str]] = {
     "dial": ["0.5"],
@@ -146,6 +151,8 @@ def test_out_of_range_values_exit_2_before_the_adapter_is_opened() -> None:
             if r.exit_code != 2 or name not in r.output:
                 problems.append(f"{label} {bad}: exit {r.exit_code}: {r.output}")
         # The bound itself passes the check: the command goes on to open the (missing) adapter.
+        if path in NO_ADAPTER:
+            continue
         edge = int(hi) if integer else hi
         r = _invoke(path, p, str(edge))
         if r.exit_code != 3:

@@ -38,6 +38,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "dial": ("move_cmds:dial_cmd", "Turn the dial input (0E/0A type 2) at VALUE, -1.0..1.0, for a time, then stop."),
     "focus": ("focus_cmds:focus_group", "The focus motor (0E/12): position 0..4095, calibration."),
     "follow": ("mode_cmds:follow_cmd", "Follow mode (0E/0E): lock, yaw_follow or sport."),
+    "gamepad": ("gamepad_cmd:gamepad_cmd", "Drive the gimbal with a gamepad (Linux evdev): left stick pans and tilts."),
     "frame": (
         "frame_cmd:frame_group",
         "Build a packet offline and print it: hex (pipe it into `djir decode`), cansend-style lines with --can, or JSON with --json.",  # noqa: E501
@@ -63,7 +64,12 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "Record the attitude while you move the gimbal (by hand or joystick) into FILE.",
     ),
     "replay": ("motion_cmds:replay_cmd", "Replay a recording FILE (from `djir record`) with its timing."),
+    "ros2": ("ros2_cmd:ros2_group", "Serve the gimbal on ROS 2 topics over DDS (Cyclone DDS, as rmw_cyclonedds_cpp)."),
     "run": ("motion_cmds:run_cmd", "Run a keyframe sequence FILE (docs/motion.md); Ctrl-C stops and releases."),
+    "serve": (
+        "serve_cmd:serve_cmd",
+        "Serve the web dashboard, the REST + WebSocket API and other surfaces on one gimbal.",
+    ),
     "selfie": ("mode_cmds:selfie_cmd", "Selfie: turn the camera towards the operator (0E/0E FE 02)."),
     "sim": ("sim_cmd:sim_cmd", "Run a virtual DJI RS gimbal in the foreground until Ctrl-C (or SIGTERM)."),
     "sniff": ("sniff_cmd:sniff_cmd", "Decode the live bus: every packet on 0x222/0x223 as it happens, until Ctrl-C."),
