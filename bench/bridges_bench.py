@@ -8,8 +8,8 @@ Figures and targets (issue 12):
   idle by a client thread, until an independent listener on the virtual channel sees the
   0E/01 speed command carrying that drive's speed (python-can timestamps, both time.time()):
   p99 <= 10 ms;
-* FreeD output period jitter at 50 Hz, |period - 20 ms| as a receiver thread sees the
-  datagrams: p99 <= 2 ms;
+* FreeD output period jitter at 50 Hz, |period - 20 ms| as a receiver in another process
+  sees the datagrams: p99 <= 2 ms;
 * CPU each bridge adds at its nominal rate, percent of one core: <= 5 %. The event loop's
   and the CAN reader's thread CPU (from /proc/self/task/<tid>/stat) during the bridge's load,
   minus the same threads during the same gimbal motion driven by an in-process surface (so
@@ -37,7 +37,6 @@ from collections.abc import Callable
 from typing import Any
 
 import can
-
 from djir import Gimbal
 from djir.bridges import visca_protocol as vp
 from djir.bridges.freed import FreedConfig, FreedSender
@@ -77,7 +76,9 @@ class SpeedListener:
         self.seen: list[tuple[float, float]] = []
         self._rx = FrameReceiver(0x223)
         self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, name="bench-listener", daemon=True)
+        self._thread = threading.Thread(
+            target=self._run, name="bench-listener", daemon=True
+        )
         self._thread.start()
 
     def _run(self) -> None:
@@ -109,12 +110,16 @@ async def visca_latency(core: GimbalCore, emu: Emulator, drives: int) -> list[fl
                 byte = 4 + i % 8
                 want = vp.speed_byte_to_dps(byte, b.config.max_speed_dps)
                 listener.seen.clear()
-                payload = bytes((0x81, 0x01, 0x06, 0x01, byte, 0x01, 0x02, 0x03, 0xFF))  # right
+                payload = bytes(
+                    (0x81, 0x01, 0x06, 0x01, byte, 0x01, 0x02, 0x03, 0xFF)
+                )  # right
                 t0 = time.time()
                 sock.sendto(vp.encode_packet(0x0100, 2 * i + 1, payload), b.address)
                 deadline = time.monotonic() + 1.0
                 while time.monotonic() < deadline:
-                    hit = next((t for t, yaw in listener.seen if abs(yaw - want) < 0.05), None)
+                    hit = next(
+                        (t for t, yaw in listener.seen if abs(yaw - want) < 0.05), None
+                    )
                     if hit is not None:
                         out.append((hit - t0) * 1000)
                         break
@@ -130,30 +135,46 @@ async def visca_latency(core: GimbalCore, emu: Emulator, drives: int) -> list[fl
     return out
 
 
-async def freed_jitter(core: GimbalCore, seconds: float) -> tuple[list[float], list[float]]:
-    rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    rx.bind(("127.0.0.1", 0))
-    rx.settimeout(0.2)
-    times: list[float] = []
-    stop = threading.Event()
+#: The FreeD receiver runs in its own process: a receiver thread in this process would
+#: measure how long it waits for the GIL (the interpreter's 5 ms switch interval) as
+#: much as the sender's timing. It prints one perf_counter() arrival time per datagram.
+_FREED_RX = """
+import socket, sys, time
+rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+rx.bind(("127.0.0.1", 0))
+rx.settimeout(0.5)
+print(rx.getsockname()[1], flush=True)
+deadline = time.perf_counter() + float(sys.argv[1])
+out = []
+while time.perf_counter() < deadline:
+    try:
+        rx.recv(64)
+    except TimeoutError:
+        continue
+    out.append(time.perf_counter())
+print(" ".join(repr(t) for t in out), flush=True)
+"""
 
-    def recv() -> None:
-        while not stop.is_set():
-            try:
-                rx.recv(64)
-            except TimeoutError:
-                continue
-            times.append(time.perf_counter())
 
-    th = threading.Thread(target=recv, name="bench-freed-rx", daemon=True)
-    th.start()
-    sender = FreedSender(core, FreedConfig(port=rx.getsockname()[1], rate_hz=50.0))
+async def freed_jitter(
+    core: GimbalCore, seconds: float
+) -> tuple[list[float], list[float]]:
+    rx = await asyncio.create_subprocess_exec(
+        sys.executable,
+        "-c",
+        _FREED_RX,
+        str(seconds + 1.0),
+        stdout=asyncio.subprocess.PIPE,
+    )
+    assert rx.stdout is not None
+    port = int(await rx.stdout.readline())
+    sender = FreedSender(core, FreedConfig(port=port, rate_hz=50.0))
     await sender.start()
     await asyncio.sleep(seconds)
     await sender.close()
-    stop.set()
-    th.join()
-    rx.close()
+    line = (await rx.stdout.readline()).decode()
+    await rx.wait()
+    times = [float(t) for t in line.split()]
     rx_j = [abs((b - a) * 1000 - 20.0) for a, b in itertools.pairwise(times[1:])]
     st = sender.send_times
     tx_j = [abs((b - a) * 1000 - 20.0) for a, b in itertools.pairwise(st[1:])]
@@ -163,15 +184,21 @@ async def freed_jitter(core: GimbalCore, seconds: float) -> tuple[list[float], l
 class Sender:
     """A client thread sending datagrams at a rate."""
 
-    def __init__(self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float) -> None:
+    def __init__(
+        self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float
+    ) -> None:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
         self.sock.settimeout(0.05)
         self._stop = threading.Event()
-        self._th = threading.Thread(target=self._run, args=(addr, make, rate_hz), daemon=True)
+        self._th = threading.Thread(
+            target=self._run, args=(addr, make, rate_hz), daemon=True
+        )
         self._th.start()
 
-    def _run(self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float) -> None:
+    def _run(
+        self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float
+    ) -> None:
         period = 1.0 / rate_hz
         due = time.monotonic()
         i = 0
@@ -202,7 +229,9 @@ async def measure(threads: list[int], seconds: float) -> float:
     return 100 * (c1 - c0) / (w1 - w0)
 
 
-async def baseline_speed(core: GimbalCore, threads: list[int], seconds: float, refresh_hz: float) -> float:
+async def baseline_speed(
+    core: GimbalCore, threads: list[int], seconds: float, refresh_hz: float
+) -> float:
     s = core.attach("baseline", "bench")
     stop = asyncio.Event()
 
@@ -220,7 +249,9 @@ async def baseline_speed(core: GimbalCore, threads: list[int], seconds: float, r
         await s.close()
 
 
-async def cpu_costs(core: GimbalCore, threads: list[int], seconds: float) -> dict[str, tuple[float, float]]:
+async def cpu_costs(
+    core: GimbalCore, threads: list[int], seconds: float
+) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     idle = await measure(threads, seconds)
 
@@ -242,7 +273,9 @@ async def cpu_costs(core: GimbalCore, threads: list[int], seconds: float) -> dic
     base = await baseline_speed(core, threads, seconds, 50.0)
     sink = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sink.bind(("127.0.0.1", 0))
-    async with OscBridge(core, OscConfig(port=0, reply=sink.getsockname(), rate_hz=10.0)) as ob:
+    async with OscBridge(
+        core, OscConfig(port=0, reply=sink.getsockname(), rate_hz=10.0)
+    ) as ob:
         msg = build_message("/djir/speed", 5.0, 0.0, 0.0)
         s1 = Sender(ob.address, lambda i: msg, 50.0)
         try:
@@ -306,9 +339,15 @@ async def bench(seconds: float, drives: int, emu: Emulator) -> dict[str, Any]:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--seconds", type=float, default=5.0, help="length of each jitter/CPU phase")
-    ap.add_argument("--drives", type=int, default=300, help="VISCA drive commands timed")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--seconds", type=float, default=5.0, help="length of each jitter/CPU phase"
+    )
+    ap.add_argument(
+        "--drives", type=int, default=300, help="VISCA drive commands timed"
+    )
     args = ap.parse_args()
     bus = can.Bus(interface="virtual", channel=CHANNEL)
     try:
@@ -318,13 +357,21 @@ def main() -> int:
         bus.shutdown()
 
     def line(label: str, value: float, target: float | None, unit: str) -> None:
-        mark = "" if target is None else ("  ok" if value <= target else f"  MISSED (target <= {target:g})")
+        mark = (
+            ""
+            if target is None
+            else ("  ok" if value <= target else f"  MISSED (target <= {target:g})")
+        )
         print(f"  {label:<52} {value:8.3f} {unit}{mark}")
 
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"bridges_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}")
+    print(
+        f"bridges_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}"
+    )
     lat: list[float] = r["visca_ms"]
-    print(f"VISCA drive datagram -> first speed frame on the bus ({len(lat)} of {args.drives} drives seen):")
+    print(
+        f"VISCA drive datagram -> first speed frame on the bus ({len(lat)} of {args.drives} drives seen):"
+    )
     line("p50", statistics.median(lat), None, "ms")
     line("p99", pct(lat, 99), 10.0, "ms")
     line("max", max(lat), None, "ms")
@@ -336,7 +383,9 @@ def main() -> int:
     line("period jitter max, at the receiver", max(rx_j), None, "ms")
     line("period jitter p99, at the sender", pct(tx_j, 99), None, "ms")
     cpu: dict[str, tuple[float, float]] = r["cpu"]
-    print(f"CPU added by each bridge at its nominal rate (event loop + CAN reader; idle core {cpu['_idle'][0]:.2f} %):")
+    print(
+        f"CPU added by each bridge at its nominal rate (event loop + CAN reader; idle core {cpu['_idle'][0]:.2f} %):"
+    )
     for name, label in [
         ("visca", "VISCA: drive 10 Hz + inquiry 10 Hz"),
         ("osc", "OSC: /djir/speed 50 Hz + telemetry 10 Hz"),
