@@ -37,6 +37,7 @@ from collections.abc import Callable
 from typing import Any
 
 import can
+
 from djir import Gimbal
 from djir.bridges import visca_protocol as vp
 from djir.bridges.freed import FreedConfig, FreedSender
