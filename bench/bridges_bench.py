@@ -77,9 +77,7 @@ class SpeedListener:
         self.seen: list[tuple[float, float]] = []
         self._rx = FrameReceiver(0x223)
         self._stop = threading.Event()
-        self._thread = threading.Thread(
-            target=self._run, name="bench-listener", daemon=True
-        )
+        self._thread = threading.Thread(target=self._run, name="bench-listener", daemon=True)
         self._thread.start()
 
     def _run(self) -> None:
@@ -111,16 +109,12 @@ async def visca_latency(core: GimbalCore, emu: Emulator, drives: int) -> list[fl
                 byte = 4 + i % 8
                 want = vp.speed_byte_to_dps(byte, b.config.max_speed_dps)
                 listener.seen.clear()
-                payload = bytes(
-                    (0x81, 0x01, 0x06, 0x01, byte, 0x01, 0x02, 0x03, 0xFF)
-                )  # right
+                payload = bytes((0x81, 0x01, 0x06, 0x01, byte, 0x01, 0x02, 0x03, 0xFF))  # right
                 t0 = time.time()
                 sock.sendto(vp.encode_packet(0x0100, 2 * i + 1, payload), b.address)
                 deadline = time.monotonic() + 1.0
                 while time.monotonic() < deadline:
-                    hit = next(
-                        (t for t, yaw in listener.seen if abs(yaw - want) < 0.05), None
-                    )
+                    hit = next((t for t, yaw in listener.seen if abs(yaw - want) < 0.05), None)
                     if hit is not None:
                         out.append((hit - t0) * 1000)
                         break
@@ -157,9 +151,7 @@ print(" ".join(repr(t) for t in out), flush=True)
 """
 
 
-async def freed_jitter(
-    core: GimbalCore, seconds: float
-) -> tuple[list[float], list[float]]:
+async def freed_jitter(core: GimbalCore, seconds: float) -> tuple[list[float], list[float]]:
     rx = await asyncio.create_subprocess_exec(
         sys.executable,
         "-c",
@@ -185,21 +177,15 @@ async def freed_jitter(
 class Sender:
     """A client thread sending datagrams at a rate."""
 
-    def __init__(
-        self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float
-    ) -> None:
+    def __init__(self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float) -> None:
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.bind(("127.0.0.1", 0))
         self.sock.settimeout(0.05)
         self._stop = threading.Event()
-        self._th = threading.Thread(
-            target=self._run, args=(addr, make, rate_hz), daemon=True
-        )
+        self._th = threading.Thread(target=self._run, args=(addr, make, rate_hz), daemon=True)
         self._th.start()
 
-    def _run(
-        self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float
-    ) -> None:
+    def _run(self, addr: tuple[str, int], make: Callable[[int], bytes], rate_hz: float) -> None:
         period = 1.0 / rate_hz
         due = time.monotonic()
         i = 0
@@ -230,9 +216,7 @@ async def measure(threads: list[int], seconds: float) -> float:
     return 100 * (c1 - c0) / (w1 - w0)
 
 
-async def baseline_speed(
-    core: GimbalCore, threads: list[int], seconds: float, refresh_hz: float
-) -> float:
+async def baseline_speed(core: GimbalCore, threads: list[int], seconds: float, refresh_hz: float) -> float:
     s = core.attach("baseline", "bench")
     stop = asyncio.Event()
 
@@ -250,9 +234,7 @@ async def baseline_speed(
         await s.close()
 
 
-async def cpu_costs(
-    core: GimbalCore, threads: list[int], seconds: float
-) -> dict[str, tuple[float, float]]:
+async def cpu_costs(core: GimbalCore, threads: list[int], seconds: float) -> dict[str, tuple[float, float]]:
     out: dict[str, tuple[float, float]] = {}
     idle = await measure(threads, seconds)
 
@@ -274,9 +256,7 @@ async def cpu_costs(
     base = await baseline_speed(core, threads, seconds, 50.0)
     sink = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sink.bind(("127.0.0.1", 0))
-    async with OscBridge(
-        core, OscConfig(port=0, reply=sink.getsockname(), rate_hz=10.0)
-    ) as ob:
+    async with OscBridge(core, OscConfig(port=0, reply=sink.getsockname(), rate_hz=10.0)) as ob:
         msg = build_message("/djir/speed", 5.0, 0.0, 0.0)
         s1 = Sender(ob.address, lambda i: msg, 50.0)
         try:
@@ -340,15 +320,9 @@ async def bench(seconds: float, drives: int, emu: Emulator) -> dict[str, Any]:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    ap.add_argument(
-        "--seconds", type=float, default=5.0, help="length of each jitter/CPU phase"
-    )
-    ap.add_argument(
-        "--drives", type=int, default=300, help="VISCA drive commands timed"
-    )
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--seconds", type=float, default=5.0, help="length of each jitter/CPU phase")
+    ap.add_argument("--drives", type=int, default=300, help="VISCA drive commands timed")
     args = ap.parse_args()
     bus = can.Bus(interface="virtual", channel=CHANNEL)
     try:
@@ -358,21 +332,13 @@ def main() -> int:
         bus.shutdown()
 
     def line(label: str, value: float, target: float | None, unit: str) -> None:
-        mark = (
-            ""
-            if target is None
-            else ("  ok" if value <= target else f"  MISSED (target <= {target:g})")
-        )
+        mark = "" if target is None else ("  ok" if value <= target else f"  MISSED (target <= {target:g})")
         print(f"  {label:<52} {value:8.3f} {unit}{mark}")
 
     load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(
-        f"bridges_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}"
-    )
+    print(f"bridges_bench: Python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {load}")
     lat: list[float] = r["visca_ms"]
-    print(
-        f"VISCA drive datagram -> first speed frame on the bus ({len(lat)} of {args.drives} drives seen):"
-    )
+    print(f"VISCA drive datagram -> first speed frame on the bus ({len(lat)} of {args.drives} drives seen):")
     line("p50", statistics.median(lat), None, "ms")
     line("p99", pct(lat, 99), 10.0, "ms")
     line("max", max(lat), None, "ms")
@@ -384,9 +350,7 @@ def main() -> int:
     line("period jitter max, at the receiver", max(rx_j), None, "ms")
     line("period jitter p99, at the sender", pct(tx_j, 99), None, "ms")
     cpu: dict[str, tuple[float, float]] = r["cpu"]
-    print(
-        f"CPU added by each bridge at its nominal rate (event loop + CAN reader; idle core {cpu['_idle'][0]:.2f} %):"
-    )
+    print(f"CPU added by each bridge at its nominal rate (event loop + CAN reader; idle core {cpu['_idle'][0]:.2f} %):")
     for name, label in [
         ("visca", "VISCA: drive 10 Hz + inquiry 10 Hz"),
         ("osc", "OSC: /djir/speed 50 Hz + telemetry 10 Hz"),
