@@ -209,3 +209,28 @@ def test_djir_getattr_names_unknown_attributes() -> None:
     with pytest.raises(AttributeError, match="no attribute 'Nope'"):
         djir.Nope  # noqa: B018
     assert "Gimbal" in dir(djir)
+
+
+def test_firmware_ranges_are_the_v25_limits_the_core_and_emulator_use() -> None:
+    """One source for the v2.5 ranges: the core's validation and the emulator's refusals
+    read them from the declaration (docs/protocol.md, 0E/00 and 0E/03)."""
+    from djir.core.core import POSITION_RANGE
+    from djir.emulator.model import V25_LIMIT_RANGE, V25_POSITION_RANGE
+    from djir.protocol.spec import firmware_ranges
+
+    pos = firmware_ranges("PositionControl")
+    assert {a: pos[a] for a in ("yaw", "roll", "pitch")} == {
+        "yaw": (-180.0, 180.0),
+        "roll": (-30.0, 30.0),
+        "pitch": (-56.0, 146.0),
+    }
+    assert POSITION_RANGE == V25_POSITION_RANGE == {a: pos[a] for a in ("yaw", "roll", "pitch")}
+    assert V25_LIMIT_RANGE == {
+        "pitch_max": 145,
+        "pitch_min": 55,
+        "yaw_max": 179,
+        "yaw_min": 179,
+        "roll_max": 30,
+        "roll_min": 30,
+    }
+    assert firmware_ranges("PositionControl", firmware="none")["pitch"] == (-180.0, 180.0)

@@ -98,6 +98,7 @@ from ..errors import (
 )
 from ..motion import MotionFileError, MotionLimits, PlanLimitError, PresetNotFoundError, Sequence, execute, plan
 from ..protocol.commands import FOCUS_MAX
+from ..protocol.spec import firmware_ranges
 from .presets import MemoryPresetStore, Pose, PresetStoreLike, check_preset_name
 from .telemetry import Owner, Telemetry
 
@@ -116,11 +117,10 @@ __all__ = [
 
 log = logging.getLogger("djir.core")
 
-#: Position-control targets that v2.5 firmware accepts, degrees (it refuses beyond).
+#: Position-control targets that v2.5 firmware accepts, degrees (it refuses beyond): the
+#: declaration's protocol ranges narrowed by its v2.5 ranges.
 POSITION_RANGE: dict[str, tuple[float, float]] = {
-    "yaw": (-180.0, 180.0),
-    "roll": (-30.0, 30.0),
-    "pitch": (-56.0, 146.0),
+    axis: r for axis, r in firmware_ranges("PositionControl").items() if axis in ("yaw", "roll", "pitch")
 }
 #: Longest move (0E/00 time_for_action: uint8 in 0.1 s).
 MAX_TIME_S = 25.5

@@ -19,6 +19,7 @@ from ..protocol.commands import camera as cam
 from ..protocol.commands import gimbal as g
 from ..protocol.commands import user_params as up
 from ..protocol.commands._base import Command, Reply, ReturnCode, StatusReply
+from ..protocol.spec import firmware_ranges
 from .config import EmulatorConfig
 from .dynamics import Dynamics
 from .state import AutoTuneInfo, EmuAngles, EmulatorState, EmuStiffness, FocusInfo, Limits
@@ -27,10 +28,12 @@ __all__ = ["GimbalModel", "Rejected", "AXES", "V25_POSITION_RANGE", "V25_LIMIT_R
 
 AXES = ("yaw", "roll", "pitch")
 
-#: Position-control target ranges of protocol v2.5 (docs/protocol.md, 0E/00), degrees.
-V25_POSITION_RANGE = {"yaw": (-180.0, 180.0), "roll": (-30.0, 30.0), "pitch": (-56.0, 146.0)}
-#: Angle-limit ranges of protocol v2.5 (docs/protocol.md, 0E/03), degrees.
-V25_LIMIT_RANGE = {"pitch_max": 145, "pitch_min": 55, "yaw_max": 179, "yaw_min": 179, "roll_max": 30, "roll_min": 30}
+#: Position-control target ranges of protocol v2.5 (docs/protocol.md, 0E/00), degrees, from
+#: the message declaration.
+V25_POSITION_RANGE = {a: r for a, r in firmware_ranges("PositionControl").items() if a in AXES}
+#: Angle-limit ranges of protocol v2.5 (docs/protocol.md, 0E/03), degrees: the largest
+#: magnitude each limit accepts.
+V25_LIMIT_RANGE = {name: int(hi) for name, (_lo, hi) in firmware_ranges("SetAngleLimits").items()}
 
 _JOYSTICK_FULL = 15000
 _DIAL_FULL = 2048

@@ -47,6 +47,7 @@ __all__ = [
     "message_spec",
     "command_entry",
     "field_info",
+    "firmware_ranges",
     "FieldInfo",
 ]
 
@@ -1116,6 +1117,25 @@ class FieldInfo:
     #: Narrower ranges firmware applies itself, in attribute units: (firmware, lo, hi).
     firmware: tuple[tuple[str, float, float], ...] = ()
     doc: str = field(default="")
+
+
+def firmware_ranges(cls_name: str, firmware: str = "v2.5") -> dict[str, tuple[float, float]]:
+    """Each numeric field's range in real units as ``firmware`` applies it: the protocol's
+    range narrowed by that firmware's own (where the declaration gives one).
+
+    >>> firmware_ranges("PositionControl")["pitch"]
+    (-56.0, 146.0)
+    """
+    out: dict[str, tuple[float, float]] = {}
+    for info in field_info(cls_name):
+        if info.lo is None or info.hi is None:
+            continue
+        lo, hi = float(info.lo), float(info.hi)
+        for name, flo, fhi in info.firmware:
+            if name == firmware:
+                lo, hi = max(lo, flo), min(hi, fhi)
+        out[info.name] = (lo, hi)
+    return out
 
 
 def field_info(cls_name: str) -> tuple[FieldInfo, ...]:
