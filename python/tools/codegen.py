@@ -16,7 +16,6 @@ Generated (each file says so in its first lines):
   JSON name);
 * ``c/fuzz/djir_gen_ids.h``: the CmdSet/CmdID table of the fuzzers;
 * ``c/tools/djir_gen_vectors.py``: the registry facts ``gen_vectors_header.py`` needs;
-* ``tools/wireshark/djir_fields.lua``: per-message field tables for the Lua dissector;
 * the field tables of ``vectors/README.md`` (between the ``codegen`` markers).
 """
 
@@ -490,7 +489,6 @@ C.STAMP = STAMP
 #: Whole generated files.
 TARGETS: dict[str, Callable[[], str]] = {
     "python/src/djir/protocol/commands/_generated.py": gen_python,
-    "tools/wireshark/djir_fields.lua": C.gen_lua,
 }
 
 #: Generated regions of hand-written files: (path, region name) -> text between the

@@ -9,8 +9,8 @@ narrower ranges that newer firmware applies itself. Everything else is derived f
   (:mod:`djir.protocol.commands._generated`: enums, dataclasses, ``__post_init__``
   validation, ``encode`` and the fast ``decode`` with precompiled :class:`struct.Struct`),
   the C enumeration and length macros, the C name tables, the registry tables of the C
-  test and fuzz tools, the field tables of ``vectors/README.md`` and the Wireshark Lua
-  field table;
+  test and fuzz tools and the field tables of ``vectors/README.md``;
+* ``tools/wireshark/gen_fields.py`` writes the Wireshark dissector's message table;
 * :mod:`djir.protocol.registry` builds the CmdSet/CmdID table from :data:`COMMANDS`;
 * the CLI and the client read ranges and enumerations through :func:`field_info`.
 
