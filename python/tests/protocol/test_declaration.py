@@ -234,3 +234,14 @@ def test_firmware_ranges_are_the_v25_limits_the_core_and_emulator_use() -> None:
         "roll_min": 30,
     }
     assert firmware_ranges("PositionControl", firmware="none")["pitch"] == (-180.0, 180.0)
+
+
+def test_hand_written_scale_constants_are_the_declared_ranges() -> None:
+    """FOCUS_MAX and the 0E/0A full scales, used by the client, the emulator and the core,
+    are the declaration's ranges (the C header's macros are tied by c/tests/test_regressions.c)."""
+    from djir.protocol.commands import DIAL_FULL_SCALE, FOCUS_MAX, JOYSTICK_FULL_SCALE
+    from djir.protocol.spec import firmware_ranges
+
+    assert firmware_ranges("JoystickControl")["yaw_speed"] == (-JOYSTICK_FULL_SCALE, JOYSTICK_FULL_SCALE)
+    assert firmware_ranges("DialControl")["dial_speed"] == (-DIAL_FULL_SCALE, DIAL_FULL_SCALE)
+    assert firmware_ranges("FocusSetPosition")["position"] == (0, FOCUS_MAX)

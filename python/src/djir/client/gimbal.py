@@ -36,7 +36,9 @@ from ..errors import (
 )
 from ..protocol.commands import (
     DEVICE_ID_SDK,
+    DIAL_FULL_SCALE,
     FOLLOW_FUNCTION,
+    JOYSTICK_FULL_SCALE,
     MODE_UNCHANGED,
     MOTOR_FUNCTION,
     PARAM_TABLE,
@@ -151,8 +153,6 @@ MAX_TIMEOUT_S = 60.0
 #: Joystick and dial input (0E/0A) in the API's units: -1.0..+1.0 is full deflection, sent
 #: as ±JOYSTICK_FULL_SCALE (joystick) or ±DIAL_FULL_SCALE (dial) on the wire.
 MAX_DEFLECTION = 1.0
-JOYSTICK_FULL_SCALE = 15000
-DIAL_FULL_SCALE = 2048
 #: Reads are idempotent: by default they are sent up to 3 times before a timeout is raised.
 DEFAULT_READ_RETRY = RetryPolicy(attempts=3)
 

@@ -35,9 +35,6 @@ V25_POSITION_RANGE = {a: r for a, r in firmware_ranges("PositionControl").items(
 #: magnitude each limit accepts.
 V25_LIMIT_RANGE = {name: int(hi) for name, (_lo, hi) in firmware_ranges("SetAngleLimits").items()}
 
-_JOYSTICK_FULL = 15000
-_DIAL_FULL = 2048
-
 
 class Rejected(Exception):
     """A command the gimbal refuses: answered with ``return_code``; ``reason`` is for the log."""
@@ -147,7 +144,7 @@ class GimbalModel:
                     self.joint[axis] += self.velocity[axis] * dt
             if self.dial:
                 dt = max(0.0, min(now, self._dial_deadline) - t0)
-                rate = self.dial / _DIAL_FULL * self.config.dial_full_scale
+                rate = self.dial / g.DIAL_FULL_SCALE * self.config.dial_full_scale
                 self.focus_position = _clamp(self.focus_position + rate * dt, 0.0, float(g.FOCUS_MAX))
             for axis in self._clamp_to_limits():
                 self._dyn.stop_axis(axis)
@@ -511,7 +508,7 @@ class GimbalModel:
             return None, "joystick ignored: motors are powered off"
         if self.motion == "speed":
             return None, "joystick ignored: speed control has taken over"
-        scale = self.config.joystick_full_scale_dps / _JOYSTICK_FULL
+        scale = self.config.joystick_full_scale_dps / g.JOYSTICK_FULL_SCALE
         self._move = None
         self.velocity = {
             "yaw": cmd.yaw_speed * scale,

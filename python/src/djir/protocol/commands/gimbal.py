@@ -117,7 +117,9 @@ __all__ = [
     # </codegen:all>
     "DEVICE_ID_REMOTE_CONTROLLER",
     "DEVICE_ID_SDK",
+    "DIAL_FULL_SCALE",
     "FOCUS_MAX",
+    "JOYSTICK_FULL_SCALE",
     "GIMBAL",
     "MODE_UNCHANGED",
     "ModuleVersion",
@@ -138,7 +140,11 @@ DEVICE_ID_REMOTE_CONTROLLER = 0x00000002
 #: 0E/0D and 0E/0E byte 0: "operating mode remains unchanged".
 MODE_UNCHANGED = 0xFE
 
+#: Largest focus-motor position (0E/12), and the 0E/0A full scales: a joystick axis runs
+#: -15000..15000, the dial -2048..2048. The declaration's ranges; a test keeps them equal.
 FOCUS_MAX = 4095
+JOYSTICK_FULL_SCALE = 15000
+DIAL_FULL_SCALE = 2048
 
 
 # --- 0E/09 module version (optional version) ----------------------------------------------
