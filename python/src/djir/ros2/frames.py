@@ -38,6 +38,11 @@ class Rep103(NamedTuple):
     z: float
 
 
+def finite_number(v: object) -> bool:
+    """A real number (not a bool), finite: what every angle, rate and setting here must be."""
+    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+
+
 def to_rep103(yaw: float, roll: float, pitch: float) -> Rep103:
     """djir degrees (or deg/s) -> REP 103 radians (or rad/s)."""
     return Rep103(math.radians(roll), -math.radians(pitch), -math.radians(yaw))

@@ -96,15 +96,11 @@ class Ros2Node:
         move_time: float = 1.0,
         frame_id: str = "gimbal",
     ) -> None:
-        if (
-            isinstance(rate_hz, bool)
-            or not isinstance(rate_hz, (int, float))
-            or not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ
-        ):
+        if not frames.finite_number(rate_hz) or not MIN_RATE_HZ <= rate_hz <= MAX_RATE_HZ:
             raise ValueError(f"rate_hz {rate_hz!r} is outside {MIN_RATE_HZ:g}..{MAX_RATE_HZ:g} Hz")
-        if not _number(status_hz) or not 0.1 <= status_hz <= 10:
+        if not frames.finite_number(status_hz) or not 0.1 <= status_hz <= 10:
             raise ValueError(f"status_hz {status_hz!r} is outside 0.1..10 Hz")
-        if not _number(move_time) or not MIN_MOVE_TIME_S <= move_time <= MAX_MOVE_TIME_S:
+        if not frames.finite_number(move_time) or not MIN_MOVE_TIME_S <= move_time <= MAX_MOVE_TIME_S:
             raise ValueError(f"move_time {move_time!r} is outside {MIN_MOVE_TIME_S:g}..{MAX_MOVE_TIME_S:g} s")
         self.core = core
         self.namespace = normalize_namespace(namespace)
@@ -357,7 +353,3 @@ class Ros2Node:
             "incompatible": dict(self.stats["incompatible"]),
             "time": t["time"],
         }
-
-
-def _number(v: object) -> bool:
-    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)

@@ -165,7 +165,7 @@ class Remote:
         over its ``--move-time``."""
         vals = {"yaw": yaw, "pitch": pitch, "roll": roll}
         for k, v in vals.items():
-            if v is not None and not _finite(v):
+            if v is not None and not frames.finite_number(v):
                 raise FieldRangeError(k, v, "a finite number of degrees, or None")
         if all(v is None for v in vals.values()):
             raise ValueError("move_to needs at least one of yaw, pitch, roll")
@@ -178,7 +178,7 @@ class Remote:
     def speed(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0) -> None:
         """One rate command in deg/s. It lapses 250 ms later unless refreshed (the node's deadman)."""
         for k, val in (("yaw", yaw), ("pitch", pitch), ("roll", roll)):
-            if not _finite(val):
+            if not frames.finite_number(val):
                 raise FieldRangeError(k, val, "a finite number of deg/s")
         v = frames.to_rep103(yaw, roll, pitch)
         self._write(self._w_rate, Vector3(x=v.x, y=v.y, z=v.z))
@@ -186,7 +186,7 @@ class Remote:
     @contextmanager
     def speed_stream(self, rate_hz: float = 20.0) -> Iterator[_SpeedStream]:
         """Re-send a rate at ``rate_hz`` (8..100 Hz) from a thread; zero when the block exits."""
-        if not _finite(rate_hz) or not 8.0 <= rate_hz <= 100.0:
+        if not frames.finite_number(rate_hz) or not 8.0 <= rate_hz <= 100.0:
             raise FieldRangeError("rate_hz", rate_hz, "8..100 Hz")
         s = _SpeedStream(self, 1.0 / rate_hz)
         s.start()
@@ -223,7 +223,7 @@ class _SpeedStream:
 
     def set(self, yaw: float = 0.0, pitch: float = 0.0, roll: float = 0.0) -> None:
         for k, v in (("yaw", yaw), ("pitch", pitch), ("roll", roll)):
-            if not _finite(v):
+            if not frames.finite_number(v):
                 raise FieldRangeError(k, v, "a finite number of deg/s")
         self._target = (yaw, pitch, roll)
         self._remote.speed(*self._target)
@@ -263,7 +263,3 @@ def discover(domain: int | None = None, *, timeout: float = 2.0, dds_config: str
         time.sleep(0.05)
     del reader, dp, dom
     return sorted(joints & statuses)
-
-
-def _finite(v: object) -> bool:
-    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
