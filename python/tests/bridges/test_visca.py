@@ -279,6 +279,10 @@ async def test_a_flood_of_garbage_is_counted_and_the_server_keeps_answering(
             s.bind(("127.0.0.1", 0))
             for i in range(3000):
                 s.sendto(bytes((i * 7 + k) & 0xFF for k in range(i % 40)), bridge.address)
+                if i % 100 == 99:
+                    # bursts of 100 back to back; the pause lets the loop thread take the GIL,
+                    # so how much the kernel drops depends less on the scheduler than on us
+                    time.sleep(0.005)
 
     await asyncio.to_thread(flood)
     # a controller retries an unanswered inquiry (the flood may have filled the queue)
